@@ -1,0 +1,323 @@
+"""Numeric models: ``LinearModel`` (M, C, K, B_r, B_rdot as numpy) and ``NonlinearModel``.
+
+Symbolic systems are lambdified once (``cse=True``) and cached per system, so building a
+model for a new parameter set costs one call of the generated function.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+import scipy.linalg as sla
+
+OUTPUT_GROUPS = ("q", "q_dot", "q_ddot", "r", "r_dot")
+
+
+@dataclass
+class Output:
+    """A linear output ``y = Σ_g rows[g] · g`` over q, q̇, q̈, r, ṙ, plus a static offset."""
+
+    rows: dict
+    static: float = 0.0
+    unit: str = ""
+
+
+class ParameterError(ValueError):
+    """A parameter set that does not fit a model (missing, unknown or implausible values)."""
+
+
+class LinearModel:
+    """``M q̈ + C q̇ + K q = B_r r + B_rdot ṙ`` with named coordinates, inputs and outputs.
+
+    Parameters
+    ----------
+    M, C, K : array (n, n)
+        Mass, damping and stiffness matrices (SI). M must be symmetric positive definite.
+    B_r, B_rdot : array (n, m)
+        Road displacement and road velocity input matrices.
+    coordinates : list of n str;  inputs : list of m str
+    outputs : mapping name -> Output or dict of rows, optional
+    gravity : array (n,), optional
+        Generalised gravity force G; the static state is ``q0 = K⁻¹ G`` and tyre-force
+        outputs get their static preload from it.
+    tyre_forces : mapping input -> output name, optional
+        Dynamic tyre force outputs (compression positive) checked for lift-off in simulate.
+    input_positions : mapping input -> (distance behind the front axle [m], side)
+        Where each tyre contact is, for :func:`bumplib.roads.wheel_inputs`.
+
+    Build it from numpy matrices directly (a textbook model needs no SymPy) or from a
+    symbolic system with :func:`from_system`.
+    """
+
+    def __init__(self, M, C, K, B_r, B_rdot=None, coordinates=None, inputs=None,
+                 outputs=None, gravity=None, tyre_forces=None, input_positions=None,
+                 name: str = "", params=None):
+        M, C, K = (np.atleast_2d(np.asarray(a, dtype=float)) for a in (M, C, K))
+        n = M.shape[0]
+        B_r = np.asarray(B_r, dtype=float).reshape(n, -1)
+        m = B_r.shape[1]
+        B_rdot = np.zeros((n, m)) if B_rdot is None else np.asarray(B_rdot, float).reshape(n, m)
+        for label, a, shape in (("M", M, (n, n)), ("C", C, (n, n)), ("K", K, (n, n)),
+                                ("B_r", B_r, (n, m)), ("B_rdot", B_rdot, (n, m))):
+            if a.shape != shape:
+                raise ValueError(f"{label} has shape {a.shape}; expected {shape}")
+            if not np.all(np.isfinite(a)):
+                raise ValueError(f"{label} contains NaN or inf; check the parameters")
+        if not np.allclose(M, M.T, rtol=1e-10, atol=0):
+            raise ValueError("M is not symmetric")
+        try:
+            self._chol = sla.cho_factor(M)
+        except sla.LinAlgError:
+            raise ValueError("M is not positive definite: a mass or inertia is zero or "
+                             "negative") from None
+        self.M, self.C, self.K, self.B_r, self.B_rdot = M, C, K, B_r, B_rdot
+        self.coordinates = list(coordinates or [f"q{i}" for i in range(n)])
+        self.inputs = list(inputs or [f"r{j}" for j in range(m)])
+        if len(self.coordinates) != n or len(self.inputs) != m:
+            raise ValueError(f"{len(self.coordinates)} coordinate names for {n} coordinates "
+                             f"or {len(self.inputs)} input names for {m} inputs")
+        self.name = name
+        self.params = params
+        self.gravity = None if gravity is None else np.asarray(gravity, float).reshape(n)
+        self.outputs: dict[str, Output] = {}
+        self.tyre_forces = dict(tyre_forces or {})
+        self.input_positions = dict(input_positions or {})
+        for key, out in (outputs or {}).items():
+            self.add_output(key, **(out.rows if isinstance(out, Output) else out),
+                            unit=getattr(out, "unit", ""))
+        missing = [o for o in self.tyre_forces.values() if o not in self.outputs]
+        if missing:
+            raise ValueError(f"tyre force output(s) {missing} are not defined outputs")
+
+    # -- outputs -----------------------------------------------------------------------------
+    def add_output(self, name, q=None, q_dot=None, q_ddot=None, r=None, r_dot=None, unit=""):
+        """Add ``y = q·q + q_dot·q̇ + q_ddot·q̈ + r·r + r_dot·ṙ`` (rows; omitted = 0)."""
+        n, m = len(self.coordinates), len(self.inputs)
+        sizes = {"q": n, "q_dot": n, "q_ddot": n, "r": m, "r_dot": m}
+        given = {"q": q, "q_dot": q_dot, "q_ddot": q_ddot, "r": r, "r_dot": r_dot}
+        rows = {}
+        for g, v in given.items():
+            row = np.zeros(sizes[g]) if v is None else np.asarray(v, float).reshape(-1)
+            if row.shape != (sizes[g],):
+                raise ValueError(f"output {name!r}: row {g} has {row.size} entries, "
+                                 f"expected {sizes[g]}")
+            rows[g] = row
+        static = 0.0
+        if self.gravity is not None:
+            static = float(rows["q"] @ self.static_deflection())
+        self.outputs[name] = Output(rows, static, unit)
+        return self
+
+    def static_deflection(self) -> np.ndarray:
+        """``q0 = K⁻¹ G``: the static equilibrium under gravity (zero without gravity)."""
+        if self.gravity is None:
+            return np.zeros(len(self.coordinates))
+        return np.linalg.solve(self.K, self.gravity)
+
+    # -- modal analysis ----------------------------------------------------------------------
+    def natural_frequencies_hz(self) -> np.ndarray:
+        """Undamped natural frequencies from ``K φ = ω² M φ``, ascending, in Hz."""
+        w2 = sla.eigh(self.K, self.M, eigvals_only=True)
+        return np.sqrt(np.clip(w2, 0.0, None)) / (2 * math.pi)
+
+    def state_matrix(self) -> np.ndarray:
+        n = len(self.coordinates)
+        MinvK = sla.cho_solve(self._chol, self.K)
+        MinvC = sla.cho_solve(self._chol, self.C)
+        return np.block([[np.zeros((n, n)), np.eye(n)], [-MinvK, -MinvC]])
+
+    def modes(self) -> pd.DataFrame:
+        """Damped modes: natural frequency |λ|/2π, damped frequency Im λ/2π, damping ratio.
+
+        One row per oscillatory mode (sorted by natural frequency) and per real (overdamped)
+        eigenvalue, with the coordinate that dominates its mode shape (largest |φ_i|·√M_ii).
+        """
+        lam, vec = np.linalg.eig(self.state_matrix())
+        n = len(self.coordinates)
+        scale = np.sqrt(np.diag(self.M))
+        rows = []
+        for k, l in enumerate(lam):
+            if l.imag < -1e-12:
+                continue
+            wn = abs(l)
+            shape = np.abs(vec[:n, k]) * scale
+            rows.append({"natural_hz": wn / (2 * math.pi), "damped_hz": abs(l.imag) / (2 * math.pi),
+                         "damping_ratio": -l.real / wn if wn > 0 else np.nan,
+                         "dominant": self.coordinates[int(np.argmax(shape))]})
+        return pd.DataFrame(rows).sort_values("natural_hz").reset_index(drop=True)
+
+    def frequency_response(self, output: str, input: str, f) -> np.ndarray:
+        """Complex transfer function from road input ``input`` (m) to ``output`` at f (Hz).
+
+        E.g. body displacement over road displacement is the transmissibility.
+        """
+        f = np.atleast_1d(np.asarray(f, float))
+        if output in self.coordinates:
+            rows = {g: np.zeros(len(self.coordinates)) for g in ("q", "q_dot", "q_ddot")}
+            rows["q"][self.coordinates.index(output)] = 1.0
+            rows.update(r=np.zeros(len(self.inputs)), r_dot=np.zeros(len(self.inputs)))
+        elif output in self.outputs:
+            rows = self.outputs[output].rows
+        else:
+            raise KeyError(f"unknown output {output!r}; coordinates {self.coordinates}, "
+                           f"outputs {sorted(self.outputs)}")
+        if input not in self.inputs:
+            raise KeyError(f"unknown input {input!r}; inputs are {self.inputs}")
+        j = self.inputs.index(input)
+        H = np.empty(f.size, complex)
+        for i, w in enumerate(2 * math.pi * f):
+            Z = -w**2 * self.M + 1j * w * self.C + self.K
+            Q = np.linalg.solve(Z, self.B_r[:, j] + 1j * w * self.B_rdot[:, j])
+            H[i] = ((rows["q"] + 1j * w * rows["q_dot"] - w**2 * rows["q_ddot"]) @ Q
+                    + rows["r"][j] + 1j * w * rows["r_dot"][j])
+        return H
+
+    def wheelbase_positions(self):
+        return self.input_positions
+
+    def __repr__(self):
+        return (f"LinearModel({self.name!r}: {len(self.coordinates)} coordinates "
+                f"{self.coordinates}, inputs {self.inputs}, {len(self.outputs)} outputs)")
+
+
+# --------------------------------------------------------------------------------------------
+# from symbolic systems
+
+_CACHE: dict[int, object] = {}
+
+
+def _lambdified(system):
+    """Lambdify every numeric array of a linear system once (cse=True); cached per system."""
+    key = id(system)
+    hit = _CACHE.get(key)
+    if hit is not None and hit[0] is system:
+        return hit[1]
+    import sympy as sm
+
+    mats = system.matrices()
+    outs = system.output_rows()
+    pos = {k: tuple(sm.sympify(v) for v in p if v is not None and not isinstance(v, str))
+           for k, p in system.input_positions.items()}
+    exprs = [mats.M, mats.C, mats.K, mats.B_r, mats.B_rdot, mats.G,
+             [[outs[o][g] for g in OUTPUT_GROUPS] for o in outs],
+             [list(p) for p in pos.values()]]
+    fn = sm.lambdify([system.parameters], exprs, modules="numpy", cse=True)
+    _CACHE[key] = (system, fn)
+    return fn
+
+
+def check_parameters(system, params: Mapping[str, float], strict: bool = True) -> list:
+    """Validate a parameter mapping against a system: names, finiteness, signs by kind."""
+    names = [s.name for s in system.parameters]
+    missing = [n for n in names if n not in params]
+    if missing:
+        raise ParameterError(f"{system.name}: missing parameter(s) {missing}; needed: {names}")
+    unknown = sorted(set(params) - set(names))
+    if strict and unknown:
+        raise ParameterError(f"{system.name}: unknown parameter(s) {unknown} (the model uses "
+                             f"{names}); remove them or pass strict=False")
+    kinds = {s.name: k for s, k in system.parameter_kinds.items()}
+    vals = []
+    for n in names:
+        v = params[n]
+        try:
+            v = float(v)
+        except (TypeError, ValueError):
+            raise ParameterError(f"parameter {n!r} = {v!r} is not a number") from None
+        if not math.isfinite(v):
+            raise ParameterError(f"parameter {n!r} is {v}; give a finite value")
+        kind = kinds.get(n, "other")
+        if kind in ("mass", "inertia") and v <= 0:
+            raise ParameterError(f"parameter {n!r} is a {kind} and must be > 0, got {v}")
+        if kind in ("stiffness", "damping") and v < 0:
+            raise ParameterError(f"parameter {n!r} is a {kind} and must be >= 0, got {v}")
+        vals.append(v)
+    return vals
+
+
+def from_system(system, params: Mapping[str, float], strict: bool = True) -> LinearModel:
+    """Numeric :class:`LinearModel` of a symbolic linear system for one parameter set."""
+    vals = check_parameters(system, params, strict)
+    M, C, K, B_r, B_rdot, G, out_rows, pos = _lambdified(system)(vals)
+    outputs = {name: {g: np.asarray(r, float).reshape(-1) for g, r in zip(OUTPUT_GROUPS, rows)}
+               for name, rows in zip(system.outputs, out_rows)}
+    positions = {}
+    for (k, p), v in zip(system.input_positions.items(), pos):
+        side = next((s for s in p if isinstance(s, str)), None)
+        positions[k] = (float(v[0]) if v else 0.0, side)
+    model = LinearModel(M, C, K, B_r, B_rdot, system.coordinate_names, system.input_names,
+                        gravity=np.asarray(G, float).reshape(-1), name=system.name,
+                        tyre_forces=None, input_positions=positions, params=params)
+    for name, rows in outputs.items():
+        model.add_output(name, **rows)
+    model.tyre_forces = dict(system.tyre_forces)
+    return model
+
+
+# --------------------------------------------------------------------------------------------
+class NonlinearModel:
+    """``M(q) q̈ = F(q, q̇, r, ṙ)`` lambdified once, for models such as a cubic spring.
+
+    ``rhs(t, x, r, r_dot)`` is the first-order right-hand side with ``x = [q, q̇]`` (shape
+    (2n,)); ``r`` and ``r_dot`` have shape (m,).  ``impulse_matrix`` maps a road step Δr to
+    the velocity jump Δq̇ (dampers acting on ṙ give an impulse).
+    """
+
+    def __init__(self, system, params: Mapping[str, float], strict: bool = True):
+        import sympy as sm
+
+        vals = check_parameters(system, params, strict)
+        self.system = system
+        self.name = system.name
+        self.params = params
+        self.coordinates = system.coordinate_names
+        self.inputs = system.input_names
+        key = ("nl", id(system))
+        hit = _CACHE.get(key)
+        if hit is None or hit[0] is not system:
+            eqs = sm.Matrix(system.equations())
+            qdd, qd, q, rd, r = (system.qdd, system.qd, system.coordinates, system.rd,
+                                 system.inputs)
+            Mq = eqs.jacobian(qdd)
+            F = sm.expand(-(eqs - Mq * sm.Matrix(qdd)))
+            J = F.jacobian(rd) if rd else sm.zeros(len(q), 0)
+            if any(e.has(*rd, *qd, *q) for e in J):
+                raise ValueError(f"{system.name}: the road velocity enters nonlinearly or "
+                                 "through a state-dependent damper; road steps are undefined")
+            X = sm.symbols(f"x0:{2 * len(q)}")
+            R = sm.symbols(f"r0:{len(r)}")
+            RD = sm.symbols(f"rd0:{len(r)}")
+            subs = list(zip(qd, X[len(q):])) + list(zip(q, X[:len(q)])) + \
+                list(zip(rd, RD)) + list(zip(r, R))
+            Ms, Fs, Js = (e.subs(subs) for e in (Mq, F, J))
+            args = [X, R, RD, system.parameters]
+            fn = (sm.lambdify(args, Ms, cse=True), sm.lambdify(args, Fs, cse=True),
+                  sm.lambdify([system.parameters], Js, cse=True))
+            _CACHE[key] = (system, fn)
+            hit = _CACHE[key]
+        self._Mfn, self._Ffn, self._Jfn = hit[1]
+        self._vals = vals
+        n = len(self.coordinates)
+        self._n = n
+        m = len(self.inputs)
+        x0 = np.zeros(2 * n)
+        self._const_mass = None
+        M0 = np.asarray(self._Mfn(x0, np.zeros(m), np.zeros(m), vals), float)
+        if not np.all(np.linalg.eigvalsh(0.5 * (M0 + M0.T)) > 0):
+            raise ParameterError("mass matrix is not positive definite")
+        self._M0 = M0
+        self.impulse_matrix = np.linalg.solve(M0, np.asarray(self._Jfn(vals), float)
+                                              .reshape(n, m))
+
+    def rhs(self, t, x, r, r_dot):
+        """ẋ for x = [q, q̇] (shape (2n,)), road r and ṙ (shape (m,))."""
+        n = self._n
+        Mq = np.asarray(self._Mfn(x, r, r_dot, self._vals), float)
+        F = np.asarray(self._Ffn(x, r, r_dot, self._vals), float).reshape(n)
+        return np.concatenate([x[n:], np.linalg.solve(Mq, F)])
+
+    def __repr__(self):
+        return f"NonlinearModel({self.name!r}: coordinates {self.coordinates})"
