@@ -1,0 +1,19 @@
+# conda / Binder environment with the same pins as requirements.txt (a test keeps them equal).
+name: bumplib
+channels:
+  - conda-forge
+dependencies:
+  - python=3.11
+  - pip
+  - numpy=2.3.5
+  - scipy=1.16.3
+  - sympy=1.14.0
+  - pandas=2.3.3
+  - matplotlib=3.10.8
+  - jupyterlab=4.5.11
+  - nbval=0.11.0
+  - pytest=8.4.2
+  - nbconvert=7.16.6
+  - ipykernel=6.30.1
+  - pip:
+      - -e .
