@@ -24,7 +24,7 @@ reproduce: $(STAMP)
 	BUMPLIB_WRITE_RESULTS=1 \
 	  $(BIN)/jupyter nbconvert --to notebook --execute --inplace \
 	  --ExecutePreprocessor.timeout=600 $(NOTEBOOKS)
-	$(BIN)/python -m bumplib.ledger
+	$(BIN)/python -c "from bumplib.ledger import write_report; print('wrote', write_report())"
 
 test: $(STAMP)
 	$(BIN)/python -m pytest

@@ -237,10 +237,15 @@ def _discretisation(model, dt) -> Discretisation:
 
 def _assemble(model, disc, knots, tk, X, outputs, check_tyres):
     n = len(model.coordinates)
-    r, rdot = knots.right(tk)
-    # at the final time use the slope of the last interval
-    r_last, s_last = knots.left(tk[-1:])
-    rdot[-1] = s_last[0]
+    r, rdot_right = knots.right(tk)
+    r_left, rdot_left = knots.left(tk)
+    # q̈ needs ṙ at the grid point: the mean of the two one-sided slopes (second-order for
+    # a sampled smooth road; at a kink it is the mean of both limits), except at a step,
+    # where everything is reported just after it.  The end points use their only side.
+    rdot = 0.5 * (rdot_left + rdot_right)
+    at_step = np.any(r_left != r, axis=1)
+    rdot[at_step] = rdot_right[at_step]
+    rdot[0], rdot[-1] = rdot_right[0], rdot_left[-1]
     q = X[:, :n]
     qd = X[:, n:] + r @ disc.E.T
     Minv = lambda Y: sla.cho_solve(model._chol, Y.T).T  # noqa: E731
