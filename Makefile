@@ -23,7 +23,8 @@ reproduce: $(STAMP)
 	rm -rf build/figures
 	BUMPLIB_WRITE_RESULTS=1 \
 	  $(BIN)/jupyter nbconvert --to notebook --execute --inplace \
-	  --ExecutePreprocessor.timeout=600 $(NOTEBOOKS)
+	  --ExecutePreprocessor.timeout=600 --ExecutePreprocessor.record_timing=False $(NOTEBOOKS)
+	$(BIN)/python scripts/strip_execution_metadata.py $(NOTEBOOKS)
 	$(BIN)/python -c "from bumplib.ledger import write_report; print('wrote', write_report())"
 
 test: $(STAMP)

@@ -109,6 +109,9 @@ class Ledger:
             df = df[df["id"].str.startswith(ids)]
         elif ids is not None:
             df = df[df["id"].isin(list(ids))]
+        # a relative difference is a fraction: below 1e-6 it is round-off, shown as 0
+        df["rel_diff"] = df["rel_diff"].map(lambda v: 0.0 if v is not None and abs(v) < 1e-6
+                                            else v)
         return round_frame(df.set_index("id"), digits)
 
     def counts(self) -> pd.Series:
