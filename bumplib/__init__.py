@@ -4,7 +4,9 @@ Symbolic models and the Lagrange engine, lambdified numeric models, road and bum
 an exact simulator, ISO 2631-1 comfort metrics, smartphone recording readers, plotting
 helpers and the claims ledger.  SI units throughout (convert at the edges with ``kmh``).
 """
-from . import lagrange, ledger, models, numeric, params, plotting, roads
+from importlib import import_module
+
+from . import lagrange, ledger, models, numeric, params, roads
 from .lagrange import LagrangianSystem
 from .ledger import Ledger
 from .numeric import LinearModel, NonlinearModel, ParameterError
@@ -14,6 +16,16 @@ from .simulate import WheelLiftWarning, simulate
 
 __version__ = "0.1.0"
 
-__all__ = ["LagrangianSystem", "LinearModel", "NonlinearModel", "ParameterError", "Params",
-           "Ledger", "WheelLiftWarning", "kmh", "lagrange", "ledger", "plotting", "load_params", "models", "numeric",
-           "params", "roads", "simulate"]
+# imported on first use: matplotlib (plotting) and the readers are not needed to simulate
+_LAZY = ("plotting", "comfort", "measured", "synthetic")
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        return import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module 'bumplib' has no attribute {name!r}")
+
+
+__all__ = ["LagrangianSystem", "Ledger", "LinearModel", "NonlinearModel", "ParameterError",
+           "Params", "WheelLiftWarning", "kmh", "lagrange", "ledger", "load_params", "models",
+           "numeric", "params", "roads", "simulate", *_LAZY]
