@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Iterable, Mapping, Sequence
 
+import numpy as np
 import pandas as pd
 import sympy as sm
 from sympy.physics.mechanics import dynamicsymbols
@@ -143,13 +144,57 @@ class LagrangianSystem:
 
     # -- equations -------------------------------------------------------------------------
     @cached_property
-    def _equations(self) -> list[sm.Expr]:
-        L = self.T - self.V
+    def plain_symbols(self) -> dict[str, list[sm.Symbol]]:
+        """Plain symbols standing for q, q̇, q̈, r, ṙ, r̈ (groups ``q, q_dot, q_ddot, r,
+        r_dot, r_ddot``).  The derivation works on these: differentiating plain symbols is
+        much cheaper than differentiating functions of time."""
+        groups = {"q": self.coordinates, "q_dot": self.qd, "q_ddot": self.qdd,
+                  "r": self.inputs, "r_dot": self.rd,
+                  "r_ddot": [r.diff(t, 2) for r in self.inputs]}
+        return {g: [sm.Dummy(name_of(f)) for f in fs] for g, fs in groups.items()}
+
+    @cached_property
+    def _to_plain(self) -> dict:
+        dyn = [*self.coordinates, *self.qd, *self.qdd, *self.inputs, *self.rd,
+               *[r.diff(t, 2) for r in self.inputs]]
+        ps = self.plain_symbols
+        plain = [*ps["q"], *ps["q_dot"], *ps["q_ddot"], *ps["r"], *ps["r_dot"], *ps["r_ddot"]]
+        return dict(zip(dyn, plain))
+
+    def to_plain(self, expr) -> sm.Expr:
+        """``expr`` with q(t), q̇, q̈, r(t), ṙ, r̈ replaced by :attr:`plain_symbols`."""
+        return sm.sympify(expr).xreplace(self._to_plain)
+
+    def from_plain(self, expr) -> sm.Expr:
+        return sm.sympify(expr).xreplace({v: k for k, v in self._to_plain.items()})
+
+    @cached_property
+    def _plain_equations(self) -> list[sm.Expr]:
+        ps = self.plain_symbols
+        L = self.to_plain(self.T - self.V)
+        D = self.to_plain(self.D)
+        leftover = (L.free_symbols | D.free_symbols) & {t}
+        if leftover or any(isinstance(a, sm.Derivative) for a in
+                           sm.preorder_traversal(L + D)):
+            raise ValueError(f"{self.name}: T, V or D contain functions of time that are "
+                             "neither coordinates nor inputs; declare them")
+        # d/dt of ∂L/∂q̇ by the chain rule over (q, q̇, r, ṙ)
+        chain = [*zip(ps["q"], ps["q_dot"]), *zip(ps["q_dot"], ps["q_ddot"]),
+                 *zip(ps["r"], ps["r_dot"]), *zip(ps["r_dot"], ps["r_ddot"])]
         eqs = []
-        for q, qd in zip(self.coordinates, self.qd):
-            e = L.diff(qd).diff(t) - L.diff(q) + self.D.diff(qd)
-            eqs.append(sm.expand(e))
+        for q, qd in zip(ps["q"], ps["q_dot"]):
+            p = L.diff(qd)
+            dp_dt = sum((p.diff(x) * xd for x, xd in chain if x in p.free_symbols), sm.S.Zero)
+            eqs.append(sm.expand(dp_dt - L.diff(q) + D.diff(qd)))
         return eqs
+
+    def plain_equations(self) -> list[sm.Expr]:
+        """The Euler-Lagrange equations in :attr:`plain_symbols` (each meaning ``expr = 0``)."""
+        return list(self._plain_equations)
+
+    @cached_property
+    def _equations(self) -> list[sm.Expr]:
+        return [self.from_plain(e) for e in self._plain_equations]
 
     def equations(self) -> list[sm.Expr]:
         """Euler-Lagrange equations, one expression per coordinate, each meaning ``expr = 0``."""
@@ -167,51 +212,41 @@ class LagrangianSystem:
         return names.index(key)
 
     # -- linear matrices -------------------------------------------------------------------
-    def _linear_vars(self):
-        return [*self.qdd, *self.qd, *self.coordinates, *self.rd, *self.inputs]
-
     @cached_property
     def _matrices(self) -> LinearMatrices:
-        qdd, qd, q, rd, r = self.qdd, self.qd, self.coordinates, self.rd, self.inputs
-        allvars = self._linear_vars()
-        # Replace derivatives by plain symbols so the coefficient extraction is exact.
-        plain = {v: sm.Dummy(name_of(v)) for v in allvars}
-        order = sorted(allvars, key=lambda v: -sm.count_ops(v))  # derivatives first
-        subs = [(v, plain[v]) for v in order]
-        rows = []
-        for i, e in enumerate(self._equations):
-            ep = sm.expand(e.subs(subs))
-            gens = [plain[v] for v in allvars]
-            poly = sm.Poly(ep, *gens) if gens else None
-            if poly is not None and poly.total_degree() > 1:
-                bad = [m for m in poly.monoms() if sum(m) > 1]
-                raise NotLinearError(
-                    f"equation of {self.coordinate_names[i]} is not linear in the coordinates "
-                    f"and inputs ({len(bad)} nonlinear term(s), e.g. "
-                    f"{sm.Mul(*[g**k for g, k in zip(gens, bad[0])])}); use "
-                    "bumplib.NonlinearModel instead of linear matrices")
-            leftover = ep.subs({g: 0 for g in gens})
-            if leftover.free_symbols & {t}:
-                raise NotLinearError(f"equation of {self.coordinate_names[i]} depends "
-                                     "explicitly on time or on an undeclared function of t")
-            rows.append([ep.coeff(plain[v]) for v in allvars] + [leftover])
-        n, m = len(q), len(r)
-
-        def block(a, b):
-            return sm.Matrix([[row[j] for j in range(a, b)] for row in rows])
-
-        M = block(0, n)
-        C = block(n, 2 * n)
-        K = block(2 * n, 3 * n)
-        B_rdot = -block(3 * n, 3 * n + m) if m else sm.zeros(n, 0)
-        B_r = -block(3 * n + m, 3 * n + 2 * m) if m else sm.zeros(n, 0)
-        const = sm.Matrix([row[-1] for row in rows])
-        if any(c != 0 for c in const):
-            raise NotLinearError("the equations contain constant terms (a preload in V?); keep "
-                                 "gravity in V_gravity and measure coordinates from equilibrium")
+        ps = self.plain_symbols
+        E = sm.Matrix(self._plain_equations)
+        n, m = len(ps["q"]), len(ps["r"])
+        allvars = set().union(*ps.values())
+        M = E.jacobian(ps["q_ddot"])
+        C = E.jacobian(ps["q_dot"])
+        K = E.jacobian(ps["q"])
+        B_rdot = -E.jacobian(ps["r_dot"]) if m else sm.zeros(n, 0)
+        B_r = -E.jacobian(ps["r"]) if m else sm.zeros(n, 0)
+        for label, A in (("M", M), ("C", C), ("K", K), ("B_rdot", B_rdot), ("B_r", B_r)):
+            for (i, j), a in np.ndenumerate(np.array(A, dtype=object)) if A.shape[1] else ():
+                bad = a.free_symbols & allvars
+                if bad:
+                    raise NotLinearError(
+                        f"equation of {self.coordinate_names[i]} is not linear in the "
+                        f"coordinates and inputs: its {label} coefficient {a} depends on "
+                        f"{sorted(str(b) for b in bad)}; use bumplib.NonlinearModel instead "
+                        "of linear matrices")
+        rest = sm.expand(E - M * sm.Matrix(ps["q_ddot"]) - C * sm.Matrix(ps["q_dot"])
+                         - K * sm.Matrix(ps["q"])
+                         + (B_rdot * sm.Matrix(ps["r_dot"]) + B_r * sm.Matrix(ps["r"])
+                            if m else sm.zeros(n, 1)))
+        for i, e in enumerate(rest):
+            if e != 0:
+                what = ("road acceleration" if e.free_symbols & set(ps["r_ddot"]) else
+                        "a constant term (a preload in V? keep gravity in V_gravity and "
+                        "measure coordinates from equilibrium)")
+                raise NotLinearError(f"equation of {self.coordinate_names[i]} contains {what}"
+                                     f": {e}")
         # generalised gravity force, constant for linear kinematics
-        G = sm.Matrix([-sm.expand(self.V_gravity.diff(qi)) for qi in q])
-        if any(g.free_symbols & set(q) for g in G):
+        Vg = self.to_plain(self.V_gravity)
+        G = sm.Matrix([-sm.expand(Vg.diff(qi)) for qi in ps["q"]])
+        if any(g.free_symbols & allvars for g in G):
             raise NotLinearError("V_gravity is not linear in the coordinates")
         return LinearMatrices(M, C, K, B_r, B_rdot, G)
 
@@ -224,18 +259,18 @@ class LagrangianSystem:
 
     def output_rows(self) -> dict[str, dict[str, sm.Matrix]]:
         """Each output as coefficient rows over q, q̇, q̈, r, ṙ (for the numeric layer)."""
-        groups = {"q": self.coordinates, "q_dot": self.qd, "q_ddot": self.qdd,
-                  "r": self.inputs, "r_dot": self.rd}
-        allvars = [v for vs in groups.values() for v in vs]
-        plain = {v: sm.Dummy(name_of(v)) for v in allvars}
-        order = sorted(allvars, key=lambda v: -sm.count_ops(v))
+        ps = self.plain_symbols
+        groups = {g: ps[g] for g in ("q", "q_dot", "q_ddot", "r", "r_dot")}
+        allvars = set().union(*ps.values())
         out = {}
         for name, expr in self.outputs.items():
-            ep = sm.expand(sm.sympify(expr).subs([(v, plain[v]) for v in order]))
-            rows = {g: sm.Matrix([[ep.coeff(plain[v]) for v in vs]]) for g, vs in groups.items()}
-            rest = sm.expand(ep - sum(c * plain[v] for g, vs in groups.items()
-                                      for c, v in zip(rows[g], vs)))
-            if rest.free_symbols & set(plain.values()):
+            ep = sm.expand(self.to_plain(expr))
+            rows = {g: sm.Matrix([[ep.coeff(v) for v in vs]]) for g, vs in groups.items()}
+            if any(c.free_symbols & allvars for r in rows.values() for c in r):
+                raise NotLinearError(f"output {name!r} is not linear in q, q̇, q̈, r, ṙ")
+            rest = sm.expand(ep - sum((c * v for g, vs in groups.items()
+                                       for c, v in zip(rows[g], vs)), sm.S.Zero))
+            if rest.free_symbols & allvars:
                 raise NotLinearError(f"output {name!r} is not linear in q, q̇, q̈, r, ṙ")
             if rest != 0:
                 raise NotLinearError(f"output {name!r} has a constant part {rest}")
@@ -294,12 +329,11 @@ def compare_coefficients(a: sm.Expr, b: sm.Expr, variables, simplify=True) -> di
     Returns ``{term_name: (coef_in_a, coef_in_b)}``; a term absent from one side has
     coefficient 0 there.
     """
-    order = sorted(variables, key=lambda v: -sm.count_ops(v))
     plain = {v: sm.Symbol(name_of(v)) for v in variables}
-    subs = [(v, plain[v]) for v in order]
     gens = [plain[v] for v in variables]
-    pa = sm.Poly(sm.expand(sm.sympify(a).subs(subs)), *gens)
-    pb = sm.Poly(sm.expand(sm.sympify(b).subs(subs)), *gens)
+    # xreplace is structural: q̈, q̇ and q are distinct subtrees, replaced independently
+    pa = sm.Poly(sm.expand(sm.sympify(a).xreplace(plain)), *gens)
+    pb = sm.Poly(sm.expand(sm.sympify(b).xreplace(plain)), *gens)
     da, db = dict(pa.terms()), dict(pb.terms())
     diff = {}
     for mono in sorted(set(da) | set(db), key=lambda m: (-sum(m), m)):

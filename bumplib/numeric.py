@@ -278,24 +278,22 @@ class NonlinearModel:
         key = ("nl", id(system))
         hit = _CACHE.get(key)
         if hit is None or hit[0] is not system:
-            eqs = sm.Matrix(system.equations())
-            qdd, qd, q, rd, r = (system.qdd, system.qd, system.coordinates, system.rd,
-                                 system.inputs)
+            ps = system.plain_symbols
+            eqs = sm.Matrix(system.plain_equations())
+            q, qd, qdd, r, rd = (ps[g] for g in ("q", "q_dot", "q_ddot", "r", "r_dot"))
+            if any(e.free_symbols & set(ps["r_ddot"]) for e in eqs):
+                raise ValueError(f"{system.name}: the equations contain the road acceleration")
             Mq = eqs.jacobian(qdd)
+            if any(e.free_symbols & set(qdd) for e in Mq):
+                raise ValueError(f"{system.name}: the equations are not linear in q̈")
             F = sm.expand(-(eqs - Mq * sm.Matrix(qdd)))
             J = F.jacobian(rd) if rd else sm.zeros(len(q), 0)
-            if any(e.has(*rd, *qd, *q) for e in J):
+            if any(e.free_symbols & set([*rd, *qd, *q]) for e in J):
                 raise ValueError(f"{system.name}: the road velocity enters nonlinearly or "
                                  "through a state-dependent damper; road steps are undefined")
-            X = sm.symbols(f"x0:{2 * len(q)}")
-            R = sm.symbols(f"r0:{len(r)}")
-            RD = sm.symbols(f"rd0:{len(r)}")
-            subs = list(zip(qd, X[len(q):])) + list(zip(q, X[:len(q)])) + \
-                list(zip(rd, RD)) + list(zip(r, R))
-            Ms, Fs, Js = (e.subs(subs) for e in (Mq, F, J))
-            args = [X, R, RD, system.parameters]
-            fn = (sm.lambdify(args, Ms, cse=True), sm.lambdify(args, Fs, cse=True),
-                  sm.lambdify([system.parameters], Js, cse=True))
+            args = [[*q, *qd], list(r), list(rd), system.parameters]
+            fn = (sm.lambdify(args, Mq, cse=True), sm.lambdify(args, F, cse=True),
+                  sm.lambdify([system.parameters], J, cse=True))
             _CACHE[key] = (system, fn)
             hit = _CACHE[key]
         self._Mfn, self._Ffn, self._Jfn = hit[1]
