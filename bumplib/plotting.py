@@ -75,3 +75,71 @@ def frequency_response(model, pairs, f=None, title=None, db=False):
         ax.set_title(title)
     fig.tight_layout()
     return fig, ax
+
+
+# ---- measured vs model overlays (Viet Dung 2025 Figs 26–37 layout) ----------------------------
+def recording_label(rec) -> str:
+    """Legend label of a recording; says "synthetic" whenever its sidecar does."""
+    label = getattr(rec, "label", None)
+    if label:
+        return label
+    meta = getattr(rec, "meta", {}) or {}
+    return "synthetic recording" if meta.get("source") == "synthetic" else "recording"
+
+
+def overlay_measured(rec, simulated=None, columns=("ax", "ay", "az"), sim_columns=None,
+                     shift: float = 0.0, zoom=None, zoom_width: float = 2.0,
+                     sim_label: str = "model", title=None, units="m/s²"):
+    """Recording vs simulation: one row per axis (x, y, z), full record left, zoom right.
+
+    ``rec``: a :class:`bumplib.measured.Recording` (vehicle frame, gravity removed, for a
+    like-for-like comparison).  ``simulated``: optional DataFrame indexed by t (s);
+    ``sim_columns`` maps each recording column to a simulated column (default: the same
+    names; missing ones are skipped).  ``shift`` (s) is added to the simulated time (use
+    :func:`bumplib.measured.align`).  ``zoom``: (t0, t1) of the right-hand panels; default
+    ``zoom_width`` s around the detected bump passage.  The recording's legend label comes
+    from its metadata, so synthetic recordings are always labelled "synthetic".
+    Returns (fig, axes (n, 2)).
+    """
+    data = rec.data
+    cols = [c for c in columns if c in data.columns]
+    if not cols:
+        raise KeyError(f"none of {list(columns)} in the recording; it has {list(data.columns)}")
+    sim_columns = dict(sim_columns or {})
+    if zoom is None:
+        from .measured import detect_bump
+
+        try:
+            bp = detect_bump(rec, channel=cols[-1])
+            mid = 0.5 * (bp.t_start + bp.t_end)
+        except ValueError:
+            mid = float(data.index[len(data) // 2])
+        zoom = (mid - zoom_width / 2, mid + zoom_width / 2)
+    label = recording_label(rec)
+    fig, axes = plt.subplots(len(cols), 2, figsize=(10, 1.9 * len(cols) + 0.8), dpi=DPI,
+                             squeeze=False, gridspec_kw={"width_ratios": [2, 1]})
+    for i, c in enumerate(cols):
+        for j, ax in enumerate(axes[i]):
+            ax.plot(data.index, data[c], lw=0.8, color="C0", label=label)
+            sc = sim_columns.get(c, c)
+            if simulated is not None and sc in getattr(simulated, "columns", []):
+                ax.plot(simulated.index + shift, simulated[sc], lw=1.0, color="C3",
+                        label=sim_label)
+            ax.grid(alpha=0.3)
+            if j == 1:
+                ax.set_xlim(*zoom)
+        axes[i, 0].axvspan(*zoom, color="0.85", zorder=0)
+        axes[i, 0].set_ylabel(f"{c} [{units}]")
+    axes[0, 0].set_title("full record")
+    axes[0, 1].set_title(f"zoom {zoom[0]:.1f}–{zoom[1]:.1f} s")
+    for ax in axes[-1]:
+        ax.set_xlabel("t [s]")
+    handles = {}
+    for ax in axes.flat:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            handles.setdefault(lab, h)
+    axes[0, 0].legend(list(handles.values()), list(handles), fontsize=8, loc="upper left")
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    return fig, axes

@@ -1,0 +1,304 @@
+"""Readers, frames, resampling, sync and catalogue of bumplib.measured."""
+import json
+import math
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+import pandas as pd
+import pytest
+
+from bumplib import measured as ms
+
+matplotlib.use("Agg")
+
+FIX = Path(__file__).parent / "fixtures" / "measured"
+G0 = ms.G0
+
+
+def fixture_signal(n=30):
+    """The signal every fixture was written from (phone flat, screen up)."""
+    k = np.arange(n)
+    t = 0.01 * k + 0.0023
+    ax = 0.05 * np.sin(2 * np.pi * 1.3 * t)
+    ay = -0.02 + 0.01 * np.cos(2 * np.pi * 0.7 * t)
+    az = 9.81 + np.where((k >= 10) & (k < 20), 2.0 * np.sin(2 * np.pi * 8 * t), 0.0)
+    return t - t[0], np.column_stack([ax, ay, az])
+
+
+# ---- every format -------------------------------------------------------------------------
+@pytest.mark.parametrize("name, fmt, gravity, tol", [
+    ("phyphox_acceleration_with_g.csv", "phyphox", True, 1e-8),
+    ("phyphox_tab.txt", "phyphox", True, 1e-8),
+    ("phyphox_linear_acceleration_decimal_comma.csv", "phyphox", False, 1e-8),
+    ("phyphox_export.zip", "phyphox-zip", True, 1e-8),
+    ("sensorlog.csv", "sensorlog", True, 1e-5),
+    ("TotalAcceleration.csv", "sensor-logger", True, 1e-5),
+    ("Accelerometer.csv", "sensor-logger", False, 1e-5),
+    ("physics_toolbox.csv", "physics-toolbox", True, 1e-3),
+    ("generic_ms_g.csv", "generic", True, 1e-4),
+])
+def test_every_format_reads_the_same_signal(name, fmt, gravity, tol):
+    rec = ms.read(FIX / name)
+    assert rec.format == fmt
+    assert rec.gravity_included is gravity
+    t, a = fixture_signal()
+    if not gravity:
+        a = a - [0, 0, 9.81]
+    d = rec.data
+    assert d.index.name == "t" and d.index[0] == 0.0
+    np.testing.assert_allclose(d.index.to_numpy(), t, atol=1e-6)
+    got = d[["ax", "ay", "az"]].to_numpy()
+    ok = np.isfinite(got).all(axis=1)
+    np.testing.assert_allclose(got[ok], a[ok], atol=tol * 10)
+
+
+def test_phyphox_nan_rows_are_gaps():
+    d = ms.read(FIX / "phyphox_acceleration_with_g.csv").data
+    assert d["ax"].isna().sum() == 1
+    rep = ms.read(FIX / "phyphox_acceleration_with_g.csv").resample(100).meta["resampled_from"]
+    assert rep["n_gaps"] == 1 and rep["longest_gap_s"] == pytest.approx(0.02)
+
+
+def test_phyphox_zip_meta():
+    rec = ms.read(FIX / "phyphox_export.zip")
+    assert rec.meta["device"]["deviceModel"] == "Pixel 7"
+    assert [e["event"] for e in rec.meta["time_events"]] == ["START", "PAUSE"]
+
+
+def test_sensorlog_sign_gravity_and_speed():
+    rec = ms.read(FIX / "sensorlog.csv")
+    # iOS writes z = -1 g for a phone face up; the reader returns +g (specific force)
+    assert rec.data["az"].iloc[0] == pytest.approx(9.81, abs=1e-4)
+    assert rec.data["gz"].iloc[0] == pytest.approx(G0, abs=1e-6)
+    assert rec.data["speed"].isna().sum() == 3  # iOS -1 = invalid
+    assert rec.data["speed"].iloc[-1] == pytest.approx(8.3)
+    lin = rec.remove_gravity()
+    assert abs(lin.data["az"].iloc[0]) < 0.01
+
+
+def test_generic_units_and_channels():
+    rec = ms.read(FIX / "generic_ms_g.csv")
+    assert rec.data["speed"].iloc[0] == pytest.approx(30 / 3.6)
+    assert ms.channels(FIX / "generic_multichannel.csv") == ["floor", "seat"]
+    with pytest.raises(ValueError, match="several sensors"):
+        ms.read(FIX / "generic_multichannel.csv")
+    seat = ms.read(FIX / "generic_multichannel.csv", channel="seat")
+    floor = ms.read(FIX / "generic_multichannel.csv", channel="floor")
+    np.testing.assert_allclose(floor.data["ax"], seat.data["ax"] / 2, atol=1e-4)
+    assert seat.meta["channel"] == "seat"
+    with pytest.raises(ValueError, match="no channel 'roof'"):
+        ms.read(FIX / "generic_multichannel.csv", channel="roof")
+
+
+def test_physics_toolbox_clock_passes_midnight():
+    t = ms.read(FIX / "physics_toolbox.csv").data.index.to_numpy()
+    np.testing.assert_allclose(np.diff(t), 0.01, atol=1e-9)
+
+
+# ---- bad input ---------------------------------------------------------------------------
+PH = '"Time (s)","Acceleration x (m/s^2)","Acceleration y (m/s^2)","Acceleration z (m/s^2)"\n'
+
+
+@pytest.mark.parametrize("text, match", [
+    ("", "empty"),
+    ("\n\n", "empty"),
+    (PH, "only a header"),
+    (PH + "0.0,1,2,3\n0.01,1,abc,3\n", "non-numeric value 'abc'"),
+    (PH + "0.0,1,2,3\n0.02,1,2,3\n0.01,1,2,3\n", "time decreases"),
+    (PH + "0.0,1,2,3\n0.01,1,2,3\n0.01,1,2,3\n", "duplicate time"),
+    ("t [s],ax [furlong],ay [furlong],az [furlong]\n0,1,2,3\n",
+     r"unknown acceleration unit \[furlong\]"),
+    ("t [fortnight],ax [g],ay [g],az [g]\n0,1,2,3\n", "unknown time unit"),
+    (PH.replace(",", ";") + "0,0;1,5;2;3\n0.01;1,5;2;3\n", "mixed decimal separators"),
+    ("foo,bar,baz\n1,2,3\n", "unknown recording format"),
+    ("just one column\n1\n", "no separator"),
+])
+def test_bad_input_is_refused_clearly(tmp_path, text, match):
+    p = tmp_path / "rec.csv"
+    p.write_text(text)
+    with pytest.raises(ms.FormatError, match=match):
+        ms.read(p)
+
+
+def test_unknown_format_lists_supported(tmp_path):
+    p = tmp_path / "x.csv"
+    p.write_text("foo,bar\n1,2\n")
+    with pytest.raises(ms.FormatError) as e:
+        ms.read(p)
+    for name in ms.FORMATS:
+        assert name in str(e.value)
+
+
+def test_missing_file_and_directory(tmp_path):
+    with pytest.raises(FileNotFoundError):
+        ms.read(tmp_path / "nope.csv")
+    with pytest.raises(ms.FormatError, match="directory"):
+        ms.read(tmp_path)
+
+
+# ---- processing --------------------------------------------------------------------------
+def rotation(yaw, pitch, roll):
+    def R(axis, a):
+        c, s = math.cos(a), math.sin(a)
+        return {"x": np.array([[1, 0, 0], [0, c, -s], [0, s, c]]),
+                "y": np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]]),
+                "z": np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])}[axis]
+    return R("z", yaw) @ R("y", pitch) @ R("x", roll)
+
+
+def vehicle_signal(fs=100.0, T=20.0, seed=0):
+    rng = np.random.default_rng(seed)
+    t = np.arange(0, T, 1 / fs)
+    ax = 0.6 * np.sin(2 * np.pi * 0.2 * t) * (t > 4)      # speed changes dominate ...
+    ay = 0.15 * np.sin(2 * np.pi * 0.35 * t + 1) * (t > 4)  # ... lateral sway
+    az = G0 + 3.0 * np.exp(-((t - 10) / 0.1) ** 2) * np.sin(2 * np.pi * 6 * (t - 10))
+    A = np.column_stack([ax, ay, az]) + 0.01 * rng.standard_normal((t.size, 3))
+    return t, A
+
+
+def test_to_vehicle_frame_recovers_a_known_mount():
+    t, Av = vehicle_signal()
+    Q = rotation(math.radians(35), math.radians(-20), math.radians(8))  # phone axes in vehicle
+    Ap = Av @ Q  # rows: f_phone = Qᵀ f_vehicle
+    rec = ms.Recording(pd.DataFrame(Ap, columns=["ax", "ay", "az"], index=pd.Index(t, name="t")))
+    fwd_phone = Q.T @ np.array([1.0, 0, 0])
+    veh = rec.to_vehicle_frame(forward=fwd_phone)
+    assert veh.frame == "vehicle"
+    got = veh.data[["ax", "ay", "az"]].to_numpy()
+    np.testing.assert_allclose(got[:, 2].mean(), Av[:, 2].mean(), atol=0.01)
+    # z exactly, x and y up to the small error of the principal axis
+    assert np.corrcoef(got[:, 0], Av[:, 0])[0, 1] > 0.99
+    assert np.corrcoef(got[:, 1], Av[:, 1])[0, 1] > 0.95
+    lin = veh.remove_gravity()
+    assert abs(lin.data["az"][t < 4].mean()) < 0.01
+    R = np.array(veh.meta["rotation"])
+    np.testing.assert_allclose(R @ R.T, np.eye(3), atol=1e-6)
+
+
+def test_estimate_gravity_uses_the_quiet_stretch():
+    t, Av = vehicle_signal()
+    df = pd.DataFrame(Av, columns=["ax", "ay", "az"], index=t)
+    g, (t0, t1) = ms.estimate_gravity(df, 1.0)
+    assert t1 <= 4.0 + 1e-9 or t0 >= 4.0
+    assert np.linalg.norm(g) == pytest.approx(G0, abs=0.02)
+
+
+def test_linear_acceleration_has_no_gravity_to_estimate():
+    rec = ms.read(FIX / "phyphox_linear_acceleration_decimal_comma.csv")
+    with pytest.raises(ValueError, match="gravity removed"):
+        rec.to_vehicle_frame()
+
+
+def test_resample_reports_jitter_and_refuses_long_gaps():
+    rng = np.random.default_rng(1)
+    t = np.cumsum(0.01 + 0.0005 * rng.standard_normal(500))
+    t = t - t[0]
+    df = pd.DataFrame({"ax": np.sin(t), "ay": 0 * t, "az": G0 + 0 * t}, index=pd.Index(t, name="t"))
+    rec = ms.Recording(df)
+    rep = rec.timing()
+    assert rep["jitter_s"] == pytest.approx(0.0005, rel=0.2)
+    r2 = rec.resample(100)
+    np.testing.assert_allclose(np.diff(r2.data.index), 0.01, atol=1e-12)
+    np.testing.assert_allclose(r2.data["ax"], np.sin(r2.data.index), atol=1e-3)
+    t_gap = np.concatenate([t[:200], t[250:]])
+    gap = ms.Recording(df.loc[t_gap])
+    with pytest.raises(ValueError, match="exceeds max_gap"):
+        gap.resample(100)
+    assert len(gap.resample(100, max_gap=1.0).data) > 0
+    with pytest.raises(ValueError, match="positive sampling rate"):
+        rec.resample(0)
+
+
+def test_filter_needs_uniform_sampling():
+    t = np.sort(np.random.default_rng(2).uniform(0, 5, 500))
+    rec = ms.Recording(pd.DataFrame({"ax": t, "ay": t, "az": t}, index=t))
+    with pytest.raises(ValueError, match="resample"):
+        rec.filtered(high=10)
+    u = rec.resample(100)
+    lp = u.filtered(high=5)
+    assert lp.gravity_included
+    assert not u.filtered(low=0.5).gravity_included
+    with pytest.raises(ValueError, match="must lie in"):
+        u.filtered(high=80)
+
+
+def test_detect_bump_and_align():
+    t, Av = vehicle_signal()
+    rec = ms.Recording(pd.DataFrame(Av, columns=["ax", "ay", "az"], index=pd.Index(t, name="t")))
+    bp = ms.detect_bump(rec)
+    assert 9.6 < bp.t_start < bp.t_peak < bp.t_end < 10.4
+    sim_t = np.arange(0, 12, 0.001)
+    sim = pd.DataFrame({"az": G0 + 3.0 * np.exp(-((sim_t - 6.37) / 0.1) ** 2)
+                        * np.sin(2 * np.pi * 6 * (sim_t - 6.37))}, index=sim_t)
+    shift = ms.align(sim, rec)
+    assert shift == pytest.approx(10 - 6.37, abs=0.003)
+    with pytest.raises(KeyError, match="no column"):
+        ms.align(sim, rec, channel="speed")
+
+
+def test_no_bump_in_noise():
+    t = np.arange(0, 10, 0.01)
+    rec = ms.Recording(pd.DataFrame({"ax": 0 * t, "ay": 0 * t,
+                                     "az": G0 + 0.01 * np.sin(7 * t)}, index=t))
+    with pytest.raises(ValueError, match="no bump"):
+        ms.detect_bump(rec, threshold=50)
+
+
+# ---- shipped recordings and catalogue ------------------------------------------------------
+PAPERS = {"viet_dung_2025", "comsol_full_car", "skoda_half_car", "atepor_2020", "singh_2023"}
+
+
+def test_catalog_lists_every_shipped_recording():
+    cat = ms.catalog()
+    assert set(cat["paper"]) == PAPERS
+    assert (cat["source"] == "synthetic").all()
+    assert cat["file"].str.contains(r"\.synthetic\.").all()
+    sk = cat.query("paper == 'skoda_half_car'")
+    assert len(sk) == 9 * 4
+    assert set(sk["speed_kmh"]) == {10.0, 20.0, 30.0}
+    assert set(sk["channel"]) == {"rear_axle_left", "rear_axle_right", "pelvis", "head"}
+    # every reader is exercised by a shipped file
+    assert {"phyphox", "phyphox-zip", "sensorlog", "sensor-logger", "physics-toolbox",
+            "generic"} <= set(cat["format"])
+    assert (cat["licence"] == "CC-BY-4.0").all()
+
+
+def test_every_shipped_file_reads_and_is_labelled_synthetic():
+    cat = ms.catalog()
+    for row in cat.drop_duplicates("file").itertuples():
+        ch = row.channel if ms.channels(row.path) else None
+        rec = ms.read(row.path, channel=ch)
+        assert rec.format == row.format
+        assert rec.is_synthetic and "synthetic" in rec.label
+        sc = json.loads(ms.sidecar_path(ms.data_dir() / row.file).read_text())
+        for key in ("source", "generator", "generator_version", "seed", "app", "format",
+                    "placement", "vehicle", "speed_kmh", "bump", "sample_rate_hz", "licence",
+                    "paper", "scenario"):
+            assert key in sc, (row.file, key)
+        rep = rec.timing()
+        assert 95 < rep["fs_median_hz"] < 105
+
+
+def test_viet_dung_bump_passage_in_the_reported_window():
+    """Viet Dung 2025 Sec. 4.1 reports the bump between about 9.5 and 11.5 s."""
+    for row in ms.catalog().query("paper == 'viet_dung_2025'").itertuples():
+        rec = ms.read(row.path).resample(100).to_vehicle_frame().remove_gravity()
+        bp = ms.detect_bump(rec)
+        assert 9.5 < bp.t_start < bp.t_peak < 11.5, (row.file, bp)
+        assert abs(rec.data["az"][rec.data.index < 8].mean()) < 0.05
+
+
+def test_overlay_legend_says_synthetic():
+    import matplotlib.pyplot as plt
+
+    from bumplib import plotting
+
+    row = ms.catalog().query("scenario == 'trapezoid_30kmh'").iloc[0]
+    rec = ms.read(row.path).resample(100).to_vehicle_frame().remove_gravity()
+    sim = rec.data[["az"]].rolling(5, center=True, min_periods=1).mean()
+    fig, axes = plotting.overlay_measured(rec, sim, shift=0.0)
+    texts = [t.get_text() for t in axes[0, 0].get_legend().get_texts()]
+    assert any("synthetic" in t for t in texts) and "model" in texts
+    assert axes.shape == (3, 2)
+    plt.close(fig)

@@ -1,0 +1,126 @@
+"""The virtual test drive behind data/measured (bumplib.synthetic)."""
+import json
+import math
+
+import numpy as np
+import pytest
+
+from bumplib import measured, roads
+from bumplib import synthetic as syn
+
+
+def test_shipped_files_regenerate_byte_identical(tmp_path):
+    """Every shipped synthetic file and sidecar is exactly what its seed produces."""
+    syn.generate(tmp_path)
+    shipped = syn.shipped_files(measured.data_dir())
+    assert len(shipped) == 2 * len(syn.scenarios())
+    assert syn.compare_dirs(tmp_path, measured.data_dir()) == []
+
+
+def test_data_measured_is_small_and_labelled():
+    d = measured.data_dir()
+    total = sum(p.stat().st_size for p in d.iterdir() if p.is_file())
+    assert total < 3e6
+    for p in syn.shipped_files(d):
+        if p.suffix == ".json":
+            meta = json.loads(p.read_text())
+            assert meta["source"] == "synthetic"
+            assert meta["generator"] == syn.GENERATOR and meta["generator_version"] == syn.VERSION
+            assert (d / meta["file"]).exists() and ".synthetic." in meta["file"]
+            assert meta["paper"] in {"viet_dung_2025", "comsol_full_car", "skoda_half_car",
+                                     "atepor_2020", "singh_2023"}
+
+
+def test_speed_loss_is_viet_dung_eq_14_15():
+    v0, h, g = 30 / 3.6, 0.15, 9.80665
+    assert syn.speed_at_top(v0, h) == pytest.approx(math.sqrt(v0**2 - 2 * g * h), rel=1e-12)
+    assert syn.speed_loss(v0, h) == pytest.approx(v0 - math.sqrt(v0**2 - 2 * g * h))
+    with pytest.raises(ValueError, match="cannot climb"):
+        syn.speed_at_top(1.0, 1.0)
+
+
+def test_ride_rates_reproduce_the_target_frequencies():
+    v = syn.SUV
+    ks, cb, cr = v.rates()
+    m_c = (v.mass * np.array([v.front_share, 1 - v.front_share])
+           - 2 * np.array([v.m_u_front, v.m_u_rear])) / 2
+    k_ride = ks * v.k_tyre / (ks + v.k_tyre)
+    f = np.sqrt(k_ride / m_c) / (2 * np.pi)
+    np.testing.assert_allclose(f, [v.f_ride_front, v.f_ride_rear], rtol=1e-12)
+    np.testing.assert_allclose(cr / cb, v.rebound_bump_ratio)
+
+
+def test_rest_on_a_flat_road_stays_at_rest():
+    b = syn.Batch([syn.SUV, syn.SMALL], [syn.Occupant()] * 2, [(-0.5, 0.4)] * 2)
+    dx, ft = b.rhs(np.zeros((2, 20)), np.zeros((2, 4)), np.zeros((2, 4)))
+    assert np.abs(dx).max() == 0.0 and np.abs(ft).max() == 0.0
+
+
+def test_tyre_cannot_pull_and_stops_are_progressive():
+    b = syn.Batch([syn.SMALL], [syn.Occupant()], [(-0.5, 0.4)])
+    x = np.zeros((1, 20))
+    x[0, 3:7] = 0.2  # wheels far above the road: tyres off the ground
+    _, ft = b.rhs(x, np.zeros((1, 4)), np.zeros((1, 4)))
+    np.testing.assert_allclose(ft, -b.F0)  # total tyre force exactly zero, never tensile
+    d = np.array([[0.0, 0.01, 0.02, 0.04]]) + b.cl_j
+    F = b._stops(d)
+    assert F[0, 0] == 0 and np.all(np.diff(F[0]) > 0)
+    assert F[0, 3] / 0.04 > F[0, 1] / 0.01  # stiffening
+
+
+def test_damper_is_asymmetric_and_digressive():
+    b = syn.Batch([syn.SMALL], [syn.Occupant()], [(-0.5, 0.4)])
+    v = np.array([[0.1, -0.1, 1.0, -1.0]])
+    F = b._damper(v)[0]
+    assert -F[1] / F[0] == pytest.approx(syn.SMALL.rebound_bump_ratio)
+    assert F[2] < 10 * F[0]  # slope drops above the knee
+
+
+def test_wheel_centre_path_envelops_a_step():
+    prof = roads.rectangle(0.10, 0.5, x0=1.0)
+    x = np.arange(0.0, 3.0, 0.005)
+    z = syn.wheel_centre_path(prof, x, patch=0.15, radius=0.30)
+    assert z.max() == pytest.approx(0.10, abs=1e-3)
+    # the tyre meets the step before its centre does (≈ sqrt(2 R h) = 0.24 m ahead)
+    assert z[x < 1.0 - 0.15].max() > 0.005
+    assert np.abs(np.diff(z)).max() < 0.1 * 0.10  # no step left
+    smooth = roads.haversine(0.05, 4.0, x0=0.5)
+    zs = syn.wheel_centre_path(smooth, x, patch=0.15, radius=0.30)
+    np.testing.assert_allclose(zs, smooth.height(x), atol=2e-3)
+
+
+def test_sensor_is_quantised_noisy_and_jittered():
+    mems = syn.MEMS()
+    rng = np.random.default_rng(0)
+    ts = syn.sample_times(100.0, 60.0, mems, rng)
+    dt = np.diff(ts)
+    assert 0.0004 < np.std(dt[dt < 0.015]) < 0.0015
+    t = np.arange(0, 61, 0.002)
+    f = np.tile([0.0, 0.0, syn.G0], (t.size, 1))
+    a = syn.measure(f, t, ts, mems, np.eye(3), 100.0, rng)
+    n = a / mems.lsb
+    np.testing.assert_allclose(n, np.round(n), atol=1e-6)
+    sigma = mems.noise_density_ug * 1e-6 * syn.G0 * math.sqrt(50.0)
+    assert np.std(a[:, 0]) == pytest.approx(sigma, rel=0.1)
+    assert abs(a[:, 2].mean() - syn.G0) < 0.03 * syn.G0  # bias and scale error are small
+
+
+def test_mount_matrix_and_forward_axis():
+    flat = syn.Sensor("p", "body")
+    np.testing.assert_allclose(syn.mount_matrix(flat), np.eye(3), atol=1e-15)
+    assert syn.forward_axis(flat) == "+y"  # phone lying screen up, top forward
+    upright = syn.Sensor("p", "body", pitch_deg=-90)  # standing, screen facing back
+    assert syn.forward_axis(upright) == "-z"
+    R = syn.PHONE_FROM_SENSOR @ syn.mount_matrix(upright)
+    np.testing.assert_allclose(R @ [0, 0, syn.G0], [0, syn.G0, 0], atol=1e-12)  # g along +y
+
+
+def test_scenarios_cover_the_issue():
+    scs = syn.scenarios()
+    stems = {s.stem for s in scs}
+    assert {"viet_dung_2025_trapezoid_30kmh", "viet_dung_2025_semisine_30kmh"} <= stems
+    assert len([s for s in scs if s.paper == "skoda_half_car"]) == 9
+    vd = [s for s in scs if s.paper == "viet_dung_2025"]
+    assert {s.bump["shape"] for s in vd} == {"trapezoid", "half-sine"}
+    assert all(s.speed_kmh == 30 and s.duration == 20 for s in vd)
+    assert {s.fmt for s in scs} == set(syn.EXT)
