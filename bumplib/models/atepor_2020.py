@@ -1,0 +1,572 @@
+"""Atepor 2020: nonlinear (cubic-spring) quarter car excited by three Ghanaian humps.
+
+L. Atepor, "A Comparative Study of Nonlinear Dynamics of a Quarter-Car Model Excited by
+Three Types of Humps/Bumps used in Ghana", American Journal of Engineering Research (AJER)
+9(8), 2020, pp. 186-193.  Eqs. (1)-(3) equations of motion, (4)-(6) excitation frequency,
+(7)-(18) hump geometry, (19)-(24) multiple-scales steady state; Tab. 1 parameters, Tab. 2
+humps.
+
+::
+
+        ┌───────────┐   x1 (body, up)
+        │    m1     │
+        └──┬─────┬──┘
+      k1(·)³     c1        suspension: cubic spring k1 (x1 - x2)³, linear damper c1
+        ┌──┴─────┴──┐   x2 (wheel, up)
+        │    m2     │
+        └──┬─────┬──┘
+          k2     c2        tyre: linear spring and damper
+    ───────┴─────┴────── y(t) road (hump) under the tyre, up
+
+Coordinates x1, x2 (m, up, from static equilibrium); input y (m, up).
+Parameters m1, m2 (kg), k1 (N/m³), c1, c2 (N s/m), k2 (N/m): ``data/params/atepor_2020.toml``.
+
+The corrected equations (derived here from T, V, D) are
+
+    m1 ẍ1 + c1 (ẋ1 − ẋ2) + k1 (x1 − x2)³ = 0
+    m2 ẍ2 − c1 (ẋ1 − ẋ2) − k1 (x1 − x2)³ + k2 (x2 − y) + c2 (ẋ2 − ẏ) = 0
+
+The printed Eq. (1) has the damper with the wrong sign and Eq. (2) drives the wheel by
+"F0 x2" (a parametric term) instead of the base excitation k2 y + c2 ẏ (``printed_equations``).
+
+``system(preload=True)`` is our extension (not in the paper): the cubic spring is cubic about
+its free length and carries the body weight, so about the loaded position its force is
+k1[(δ − Δ)³ − δ³] with Δ = x1 − x2 and δ = (m1 g / k1)^(1/3) its static compression.
+"""
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+import pandas as pd
+import sympy as sm
+
+from ..lagrange import LagrangianSystem, compare_coefficients, dynamicsymbols, \
+    symbols_with_kinds, t
+from ..numeric import NonlinearModel
+from ..params import Params, load_params
+from .. import roads
+
+STANDARD_GRAVITY = 9.80665  # m/s²
+PAPER = "atepor_2020"
+#: the three humps of Tab. 2 (height H and length L in m) and the speed of Sec. VI
+HUMPS = {"circular hump": (0.1, 2.0), "speed bump": (0.1, 0.6), "trapezoidal hump": (0.1, 2.5)}
+SPEED_KMH = 20.0
+#: the paper's detuning window, Sec. 5.1 (rad/s)
+WINDOW = (52.1, 61.7)
+
+
+def _symbols():
+    return symbols_with_kinds({"m_1 m_2": "mass", "k_1 k_2": "stiffness",
+                               "c_1 c_2": "damping"})
+
+
+@lru_cache(maxsize=None)
+def system(preload: bool = False) -> LagrangianSystem:
+    """T, V, D of the cubic quarter car (Atepor 2020 Fig. 1, Eqs. (1)-(2) corrected).
+
+    ``preload=True`` adds the static compression ``delta_s`` (m) of the cubic spring so it
+    carries the body weight (our extension; the paper's model is ``preload=False``).
+    """
+    (m_1, m_2, k_1, k_2, c_1, c_2), kinds = _symbols()
+    x1, x2, y = dynamicsymbols("x1 x2 y")
+    x1d, x2d, yd = (f.diff(t) for f in (x1, x2, y))
+    T = (m_1 * x1d**2 + m_2 * x2d**2) / 2
+    Delta = x1 - x2
+    if preload:
+        delta = sm.Symbol("delta_s")
+        kinds = {**kinds, delta: "length"}
+        # spring compression δ − Δ; V measured from the loaded position (no linear term)
+        V_spring = k_1 * ((delta - Delta) ** 4 - delta**4 + 4 * delta**3 * Delta) / 4
+    else:
+        V_spring = k_1 * Delta**4 / 4
+    V = V_spring + k_2 * (x2 - y) ** 2 / 2
+    D = (c_1 * (x1d - x2d) ** 2 + c_2 * (x2d - yd) ** 2) / 2
+    outputs = {
+        "suspension_deflection": x1 - x2,                    # m
+        "tyre_force": k_2 * (y - x2) + c_2 * (yd - x2d),     # N, dynamic, compression +
+    }
+    return LagrangianSystem(
+        T, V, D, [x1, x2], [y], V_gravity=(m_1 * x1 + m_2 * x2) * STANDARD_GRAVITY,
+        parameter_kinds=kinds, outputs=outputs, tyre_forces={"y": "tyre_force"},
+        input_positions={"y": (0, None)},
+        name="Atepor 2020 cubic quarter car" + (" (preloaded spring)" if preload else ""),
+        source="Atepor, AJER 9(8) 2020, Fig. 1, Eqs. (1)-(2) (corrected)")
+
+
+def build(params, preload: bool = False) -> NonlinearModel:
+    """Numeric :class:`~bumplib.numeric.NonlinearModel` for a parameter set (SI).
+
+    With ``preload=True`` the static compression δ = (m1 g/k1)^(1/3) is computed here.
+    """
+    vals = {k: params[k] for k in ("m_1", "m_2", "k_1", "k_2", "c_1", "c_2")}
+    if preload:
+        vals["delta_s"] = static_compression(params)
+    return NonlinearModel(system(preload), vals)
+
+
+def static_compression(params) -> float:
+    """δ (m) with k1 δ³ = m1 g: the static compression of a cubic spring carrying m1."""
+    return (params["m_1"] * STANDARD_GRAVITY / params["k_1"]) ** (1 / 3)
+
+
+def printed_equations() -> dict:
+    """Eqs. (1)-(2) transcribed exactly as printed (signs, the F0·x2 forcing).
+
+    Eq. (1): ``m1 ẍ1 + k1(x1 − x2)³ − c1(ẋ1 − ẋ2) = 0`` (damper sign as printed).
+    Eq. (2): ``m2 ẍ2 + k2 x2 + c2 ẋ2 − k1(x1 − x2)³ − c1(ẋ1 − ẋ2) = F0 x2`` with Eq. (3)
+    ``F0 = Y sin Ωt``, kept as the symbol ``F_0``.  Nothing is illegible.
+    """
+    (m_1, m_2, k_1, k_2, c_1, c_2), _ = _symbols()
+    F_0 = sm.Symbol("F_0")
+    x1, x2 = dynamicsymbols("x1 x2")
+    x1d, x2d = x1.diff(t), x2.diff(t)
+    eq1 = sm.Eq(m_1 * x1.diff(t, 2) + k_1 * (x1 - x2) ** 3 - c_1 * (x1d - x2d), 0)
+    eq2 = sm.Eq(m_2 * x2.diff(t, 2) + k_2 * x2 + c_2 * x2d - k_1 * (x1 - x2) ** 3
+                - c_1 * (x1d - x2d), F_0 * x2)
+    return {"Eq. (1)": (x1, eq1), "Eq. (2)": (x2, eq2)}
+
+
+def printed_params() -> Params:
+    """Tab. 1 exactly as printed (converted to SI), from the TOML's ``[printed]`` table."""
+    p = load_params(PAPER)
+    return Params({k: float(v) for k, v in p.printed.items()}, p.source,
+                  {"all": "Tab. 1 as printed"}, PAPER + " (printed)")
+
+
+def plausibility(params) -> dict:
+    """Numbers that tell whether a parameter set can describe a car (SI in, SI out).
+
+    Returns the cubic-spring force at 1 cm and 10 cm (N), the static compression of the
+    cubic spring under the body weight (m) and its small-amplitude stiffness about that
+    position 3 k1 δ² (N/m), the body frequency on that stiffness (Hz), the wheel-hop
+    frequency sqrt(k2/m2) (Hz) = the paper's ωn, the wheel damping ratio
+    (c1 + c2)/(2 sqrt(k2 m2)), the body damping ratio on 3 k1 δ², and the frequency and
+    damping ratio of both masses locked together on the tyre (the limit c1 → ∞).
+    """
+    m1, m2, k1, k2, c1, c2 = (params[k] for k in ("m_1", "m_2", "k_1", "k_2", "c_1", "c_2"))
+    d = static_compression(params)
+    k_lin = 3 * k1 * d**2
+    return {
+        "spring force at 1 cm [N]": k1 * 0.01**3,
+        "spring force at 10 cm [N]": k1 * 0.1**3,
+        "static compression of cubic spring [m]": d,
+        "linearised stiffness 3 k1 δ² [N/m]": k_lin,
+        "body frequency on 3 k1 δ² [Hz]": math.sqrt(k_lin / m1) / (2 * math.pi),
+        "body damping ratio on 3 k1 δ²": c1 / (2 * math.sqrt(k_lin * m1)),
+        "wheel-hop frequency ωn [rad/s]": math.sqrt(k2 / m2),
+        "wheel damping ratio (c1+c2)/(2√(k2 m2))": (c1 + c2) / (2 * math.sqrt(k2 * m2)),
+        "locked masses on tyre [rad/s]": math.sqrt(k2 / (m1 + m2)),
+        "locked masses damping ratio": c2 / (2 * math.sqrt(k2 * (m1 + m2))),
+    }
+
+
+# --------------------------------------------------------------------------------------------
+# excitation frequency, Eqs. (4)-(6), Tab. 2
+def omega_eq6(speed_kmh: float, length: float) -> float:
+    """Eq. (6): Ω = π V / (3.6 L) rad/s with V in km/h and L in m (half-wave of length L)."""
+    if speed_kmh <= 0 or length <= 0:
+        raise ValueError(f"speed ({speed_kmh} km/h) and length ({length} m) must be > 0")
+    return math.pi * speed_kmh / (3.6 * length)
+
+
+# --------------------------------------------------------------------------------------------
+# hump geometry, Eqs. (7)-(18)
+def eq15_roots():
+    """Roots z = cos α of Eq. (15) in symbols H, L (positive), and R from Eq. (9).
+
+    Returns ``(roots, R_of_root)``: the two roots (z = 1 is spurious, introduced by squaring
+    Eq. (13)) and the radius H/(1 − z) of the non-trivial root.
+    """
+    H, L, z = sm.symbols("H L z", positive=True)
+    eq15 = (L**2 / 4 + H**2) * z**2 - L**2 / 2 * z + (L**2 / 4 - H**2)
+    roots = sm.solve(eq15, z)
+    nontrivial = [r for r in roots if sm.simplify(r - 1) != 0]
+    return roots, sm.simplify(H / (1 - nontrivial[0]))
+
+
+def eq7_height(x, height: float, length: float):
+    """Eq. (7) as printed: Y = sqrt(R² − (L/2 − x)²) − R cos α (m), for 0 ≤ x ≤ L."""
+    R = roads.arc_radius(height, length)
+    cos_alpha = (R - height) / R          # Eq. (9)
+    x = np.asarray(x, float)
+    return np.sqrt(np.maximum(R**2 - (length / 2 - x) ** 2, 0.0)) - R * cos_alpha
+
+
+def trapezoid_printed(x, height: float, length: float, l1: float, l2: float):
+    """Eqs. (16)-(18) as printed: Y = 0.5x; Y = H; Y = 0.5x + L/2 (m)."""
+    x = np.asarray(x, float)
+    return np.where(x <= l1, 0.5 * x, np.where(x <= l1 + l2, height, 0.5 * x + length / 2))
+
+
+def trapezoid_corrected(x, height: float, length: float, slope: float = 0.5):
+    """Eqs. (16)-(18) corrected: ramps of slope 0.5 (l1 = l3 = H/0.5), plateau between.
+
+    Y = 0.5 x on [0, l1], H on [l1, L − l1], 0.5 (L − x) on [L − l1, L].
+    """
+    x = np.asarray(x, float)
+    return np.clip(np.minimum(slope * x, slope * (length - x)), 0.0, height) * \
+        ((x >= 0) & (x <= length))
+
+
+def hump_profile(name: str, x0: float = 0.0) -> roads.Profile:
+    """The Tab. 2 hump ``name`` as a road profile starting at x0 (m).
+
+    Circular hump and speed bump: circular arcs of chord L and height H (Eq. (7), R from
+    Eq. (15)).  Trapezoidal hump: ramps of slope 0.5 (Eq. (16)) up to H, plateau, ramp down.
+    """
+    if name not in HUMPS:
+        raise KeyError(f"unknown hump {name!r}; Tab. 2 has {list(HUMPS)}")
+    H, L = HUMPS[name]
+    if name == "trapezoidal hump":
+        l1 = H / 0.5
+        return roads.trapezoid(H, l1, L - 2 * l1, x0=x0)
+    return roads.circular_arc(H, L, x0=x0)
+
+
+# --------------------------------------------------------------------------------------------
+# method of multiple scales, Sec. IV
+def _mms_symbols():
+    (m_1, m_2, k_1, k_2, c_1, c_2), _ = _symbols()
+    wn, sigma, Y, eps = sm.symbols("omega_n sigma Y epsilon", positive=True)
+    return m_1, m_2, k_1, k_2, c_1, c_2, wn, sigma, Y, eps
+
+
+@lru_cache(maxsize=None)
+def multiple_scales() -> dict:
+    """First-order multiple-scales analysis of the corrected system near Ω ≈ ωn = √(k2/m2).
+
+    Ordering (stated, as in any first-order MMS): c1, c2, k1 and the road amplitude Y are
+    O(ε); Ω = ωn + εσ.  The body has no linear spring, so its O(1) equation D0² x10 = 0 has
+    only the constant solution (taken 0): x1 = ε x11, x2 = x20 + ε x21.  The expansion is
+    substituted into the equations *derived* by :func:`system` (d/dt = D0 + εD1).
+
+    Returns a dict of SymPy objects:
+
+    ``orders``   the O(1) and O(ε) equations of x1 and x2 (E = e^{iωn T0} kept as a symbol)
+    ``secular``  the solvability condition (coefficient of E in the O(ε) wheel equation)
+    ``slow_flow`` {r', s'} with A = (r + i s) e^{iσT1}/2, i.e. x2 = r cos Ωt − s sin Ωt
+    ``body``     the body's O(ε) response amplitude at Ω as a function of the wheel amplitude a
+    ``body_pq``  the body's Cartesian amplitudes p, q (x1 ≈ p cos Ωt − q sin Ωt) in r, s
+    ``frc``      the frequency-response relation F(a, σ) = 0 (steady state, phase eliminated)
+    """
+    m_1, m_2, k_1, k_2, c_1, c_2, wn, sigma, Y, eps = _mms_symbols()
+    T1 = sm.Symbol("T_1", real=True)
+    E = sm.Symbol("E")          # e^{i ωn T0}
+    A, Ab = sm.Function("A")(T1), sm.Function("Abar")(T1)
+    X11 = sm.Function("X11")    # unknown O(ε) body response (only its operator matters)
+
+    def D0(f):
+        return sm.expand(sm.I * wn * E * sm.diff(f, E))
+
+    def D1(f):
+        return sm.diff(f, T1)
+
+    x20 = A * E + Ab / E
+    x11 = X11(E, T1)
+    road = Y * (E * sm.exp(sm.I * sigma * T1) - sm.exp(-sm.I * sigma * T1) / E) / (2 * sm.I)
+    sys_ = system()
+    x1, x2 = sys_.coordinates
+    (y,) = sys_.inputs
+    val = {x1: eps * x11, x2: x20, y: eps * road}
+    subs = []
+    for f, v in val.items():
+        subs += [(f.diff(t, 2), D0(D0(v)) + 2 * eps * D0(D1(v))),
+                 (f.diff(t), D0(v) + eps * D1(v)), (f, v)]
+    scale = {c_1: eps * c_1, c_2: eps * c_2, k_1: eps * k_1}
+    orders, secular = {}, None
+    for q, e in zip(("x1", "x2"), sys_.equations()):
+        e = e.subs(subs).subs(scale, simultaneous=True).subs(k_2, m_2 * wn**2)
+        e = sm.expand(e)
+        o0, o1 = e.coeff(eps, 0), e.coeff(eps, 1)
+        orders[q] = (sm.simplify(o0), o1)
+    # O(1): the wheel equation must vanish identically (ωn² = k2/m2)
+    assert orders["x2"][0] == 0 and orders["x1"][0] == 0
+    secular = sm.expand(orders["x2"][1]).coeff(E, 1)
+    # Cartesian amplitudes: A = (r + i s) e^{iσT1}/2
+    r, s, rd, sd = sm.symbols("r s r_d s_d", real=True)
+    ph = sm.exp(sm.I * sigma * T1)
+    Aexpr = (r + sm.I * s) / 2 * ph
+    Adot = ((rd + sm.I * sd) / 2 + sm.I * sigma * (r + sm.I * s) / 2) * ph
+    Abexpr = (r - sm.I * s) / 2 / ph
+    sec = secular.subs({A.diff(T1): Adot, Ab.diff(T1): sm.conjugate(Adot)})
+    sec = sm.expand(sec.subs({A: Aexpr, Ab: Abexpr}) / ph)
+    re = sm.expand(sec.subs(sm.I, 0))
+    im = sm.expand((sec - re) / sm.I)
+    sol = sm.solve([re, im], [rd, sd], dict=True)[0]
+    slow = {"r": sm.expand(sol[rd]), "s": sm.expand(sol[sd])}
+    # body at O(ε): m1 D0² x11 = c1 D0 x20 + k1 x20³ (E¹ part) -> amplitude vs wheel amp a
+    a = sm.Symbol("a", positive=True)
+    body_rhs = sm.expand(c_1 * D0(x20) + k_1 * x20**3).coeff(E, 1)
+    X11_1 = body_rhs / (-m_1 * wn**2)                      # D0² -> −ωn²
+    phi = sm.Symbol("phi", real=True)
+    X11_a = X11_1.subs({A: a / 2 * sm.exp(sm.I * phi), Ab: a / 2 * sm.exp(-sm.I * phi)})
+    body_amp = sm.simplify(2 * sm.Abs(sm.expand(X11_a * sm.exp(-sm.I * phi))))
+    # body Cartesian amplitudes: x1 ≈ p cos Ωt − q sin Ωt, p + i q = 2 X11_1 e^{−iσT1}
+    pq = sm.expand(2 * X11_1.subs({A: Aexpr, Ab: Abexpr}) / ph)
+    p_body = sm.expand(pq.subs(sm.I, 0))
+    body_pq = {"p": p_body, "q": sm.expand((pq - p_body) / sm.I)}
+    # steady state: r' = s' = 0; eliminate the phase with r² + s² = a²
+    #   (slow flow = L(σ)[r, s] + cubic + forcing; at steady state |L r| = |forcing|)
+    mu = (c_1 + c_2) / (2 * m_2)
+    nu = 3 * k_1 * a**2 / (8 * m_2 * wn)
+    frc = sm.expand((sigma - nu) ** 2 + mu**2 - (wn * Y / (2 * a)) ** 2)
+    return {"orders": orders, "secular": secular, "slow_flow": slow, "body": body_amp,
+            "body_pq": body_pq,
+            "frc": frc, "symbols": dict(r=r, s=s, a=a, T1=T1, E=E, mu=mu, nu=nu)}
+
+
+def printed_eta() -> dict:
+    """Eqs. (21)-(24) as printed, in symbols c1h = ĉ1 = c1/m1, c2h = ĉ2 = c2/m2,
+    c3h = ĉ3 = c1/m2, w1 = ω1 = k1/m1, w2 = ω2 = k1/m2, omega_n, and p, q, r, s.
+
+    Transcribed term by term from the OCR; every coefficient is legible.
+    """
+    c1h, c2h, c3h, w1, w2 = sm.symbols("c1h c2h c3h w1 w2")
+    wn = sm.Symbol("omega_n", positive=True)
+    p, q, r, s = sm.symbols("p q r s", real=True)
+    a1, b1 = 3 * w1 / (2 * wn**2), 3 * w1 / wn**2
+    a2, b2 = 3 * w2 / (2 * wn**2), 3 * w2 / wn**2
+    d = 2 * wn
+    e8, e4 = 8 * wn**2, 4 * wn**2
+    eta1 = (-c1h / d * p - c1h / d * r + c1h**2 / e8 * q + c1h**2 / e8 * s - c1h * c2h / e8 * s
+            + c1h * c3h / e8 * q - c1h * c3h / e8 * s
+            + a1 * p**2 * q + a1 * q**3 + b1 * p**2 * s + b1 * q**2 * s - b1 * p * q * r
+            + a1 * p**2 * s - b1 * q**2 * s + b1 * q * r**2 + b1 * q * s**2 + b1 * p * r * s
+            - a1 * q * r**2 + a1 * q * s**2 + a1 * r**2 * s + a1 * s**3)
+    eta2 = (-c1h / d * q - c1h / d * s - c1h**2 / e8 * p - c1h**2 / e8 * r + c1h * c2h / e8 * r
+            - c1h * c3h / e8 * p + c1h * c3h / e8 * r
+            - a1 * p**3 - a1 * p * q**2 - b1 * p**2 * r - b1 * q**2 * r + a1 * p**2 * r
+            - a1 * q**2 * r + b1 * p * q * s - b1 * p * r**2 - b1 * p * s**2 - a1 * p * r**2
+            + a1 * p * s**2 - b1 * q * r * s - a1 * r**3 - a1 * r * s**2)
+    eta3 = (-c2h / d * r + c3h / d * p - c3h / d * r - c2h**2 / e8 * s + c2h * c3h / e8 * q
+            - c2h * c3h / e4 * s - c1h * c3h / e8 * q + c1h * c3h / e8 * s
+            + c3h**2 / e8 * q - c3h**2 / e8 * s - a2 * p**2 * q - a2 * q**3 + b2 * p**2 * s
+            + b2 * q**2 * s + b2 * p * q * r + a2 * p**2 * s - a2 * q**2 * s - b2 * q * r**2
+            - b2 * q * s**2 - b2 * p * r * s + a2 * q * r**2 - a2 * q * s**2 - a2 * r**2 * s
+            - a2 * s**3)
+    eta4 = (-c2h / d * s + c3h / d * q - c3h / d * s + c2h**2 / e8 * r - c2h * c3h / e8 * p
+            + c2h * c3h / e4 * r + c1h * c3h / e8 * p - c1h * c3h / e8 * r
+            - c3h**2 / e8 * p + c3h**2 / e8 * r + a2 * p**3 + a2 * p * q**2 - b2 * p**2 * r
+            - b2 * q**2 * r - a2 * p**2 * r + a2 * q**2 * r + b2 * p * q * s + b2 * p * r**2
+            + b2 * p * s**2 + a2 * p * r**2 - a2 * p * s**2 + b2 * q * r * s + a2 * r**3
+            + a2 * r * s**2)
+    return {"Eq. (21) eta1": eta1, "Eq. (22) eta2": eta2, "Eq. (23) eta3": eta3,
+            "Eq. (24) eta4": eta4}
+
+
+def derived_eta() -> dict:
+    """Our first-order slow flow in the paper's normalisation, for a term-by-term diff.
+
+    The paper's cubic coefficients 3ω/(2ωn²) and damping −ĉ/(2ωn) correspond to slow time
+    τ = ωn t and a complex amplitude A = r + i s (twice ours); the detuning and forcing terms,
+    which the paper keeps in Eq. (19), are dropped.  Body equations (η1, η2): at first
+    order the body is not resonant (no linear spring), so it has no slow flow (zero).
+    """
+    m_1, m_2, k_1, k_2, c_1, c_2, wn, sigma, Y, eps = _mms_symbols()
+    mms = multiple_scales()
+    r, s = mms["symbols"]["r"], mms["symbols"]["s"]
+    c1h, c2h, c3h, w1, w2 = sm.symbols("c1h c2h c3h w1 w2")
+    R, S = sm.symbols("r s", real=True)
+    out = {}
+    for key, label in (("r", "Eq. (23) eta3"), ("s", "Eq. (24) eta4")):
+        e = mms["slow_flow"][key].subs({sigma: 0, Y: 0})
+        e = e.subs({r: 2 * R, s: 2 * S}) / 2 / wn          # A = r + i s, τ = ωn t
+        e = e.subs({c_2: c2h * m_2, c_1: c3h * m_2, k_1: w2 * m_2})
+        out[label] = sm.expand(e)
+    out["Eq. (21) eta1"] = sm.S.Zero
+    out["Eq. (22) eta2"] = sm.S.Zero
+    return {k: out[k] for k in sorted(out)}
+
+
+def eta_diff() -> pd.DataFrame:
+    """Term-by-term difference printed η1…η4 vs :func:`derived_eta` (columns as errata)."""
+    p, q, r, s = sm.symbols("p q r s", real=True)
+    printed, ours = printed_eta(), derived_eta()
+    rows = []
+    for label in printed:
+        diff = compare_coefficients(printed[label], ours[label], [p, q, r, s])
+        for term, (cp, cd) in diff.items():
+            rows.append({"equation": label, "term": term, "printed": str(cp),
+                         "derived": str(cd)})
+    return pd.DataFrame(rows, columns=["equation", "term", "printed", "derived"])
+
+
+# --------------------------------------------------------------------------------------------
+# frequency-response curves from the first-order slow flow
+def frc_params(params, Y: float) -> dict:
+    """ωn (rad/s), μ = (c1+c2)/(2 m2) (1/s), κ = 3 k1/(8 m2 ωn) (1/(m² s)), F = ωn² Y."""
+    wn = math.sqrt(params["k_2"] / params["m_2"])
+    return {"wn": wn, "mu": (params["c_1"] + params["c_2"]) / (2 * params["m_2"]),
+            "kappa": 3 * params["k_1"] / (8 * params["m_2"] * wn), "Y": Y}
+
+
+def frequency_response_curve(params, Y: float, n: int = 400) -> pd.DataFrame:
+    """Steady-state wheel amplitude a (m) vs Ω = ωn + σ from the first-order slow flow.
+
+    (σ − κ a²)² + μ² = (ωn Y / (2a))²  (see :func:`multiple_scales`), traced in a from
+    small to the peak a_max = ωn Y/(2μ) and back; each point gets its stability from the
+    slow-flow Jacobian (trace −2μ < 0, so a point is unstable iff det J < 0), and the body
+    amplitude from the O(ε) solution.  Columns: ``Omega, sigma, a, body, stable, branch``.
+    """
+    f = frc_params(params, Y)
+    wn, mu, kap = f["wn"], f["mu"], f["kappa"]
+    a_max = wn * Y / (2 * mu)
+    a = a_max * (1 - np.geomspace(1e-6, 1, n)[::-1])[1:]
+    a = np.concatenate([np.geomspace(a_max * 1e-3, a[0], 20)[:-1], a])
+    root = np.sqrt(np.maximum((wn * Y / (2 * a)) ** 2 - mu**2, 0.0))
+    rows = []
+    for sign, branch in ((-1, "left"), (1, "right")):
+        sig = kap * a**2 + sign * root
+        rows.append(pd.DataFrame({"sigma": sig, "a": a, "branch": branch}))
+    left, right = rows
+    df = pd.concat([left, right.iloc[::-1]], ignore_index=True)
+    sig, aa = df["sigma"].to_numpy(), df["a"].to_numpy()
+    # Jacobian of the slow flow in polar form: det = μ² + (σ − κa²)(σ − 3κa²)
+    det = mu**2 + (sig - kap * aa**2) * (sig - 3 * kap * aa**2)
+    df["stable"] = det > 0
+    df["Omega"] = wn + sig
+    c1, m1, k1 = params["c_1"], params["m_1"], params["k_1"]
+    df["body"] = aa * np.abs(1j * c1 * wn + 0.75 * k1 * aa**2) / (m1 * wn**2)
+    return df[["Omega", "sigma", "a", "body", "stable", "branch"]]
+
+
+def jump_points(params, Y: float) -> pd.DataFrame:
+    """Saddle-node (jump) points: where det J = 0 on the response curve.
+
+    det J = μ² + (σ − κa²)(σ − 3κa²) = 0, i.e. with u = σ − κa²: u² − 2κa² u + μ² = 0; located
+    numerically as the stability changes along the traced curve (4000 points per branch).
+    A fold exists iff κ a_max² > 8μ/(3√3).  For each, the amplitude it jumps to is the other
+    stable branch at the same Ω.  Returns rows ``Omega_jump, a_before, a_after, direction``
+    (empty if no fold).
+    """
+    df = frequency_response_curve(params, Y, n=4000)
+    st = df["stable"].to_numpy()
+    rows = []
+    idx = np.nonzero(st[1:] != st[:-1])[0]
+    for i in idx:
+        Om = float(df["Omega"].iloc[i])
+        a_here = float(df["a"].iloc[i])
+        # the other stable branch at the same Ω
+        others = df[df["stable"]]
+        Om_all = others["Omega"].to_numpy()
+        cand = others.iloc[np.argsort(np.abs(Om_all - Om))]
+        cand = cand[np.abs(cand["a"] - a_here) > 0.2 * a_here]
+        a_to = float(cand["a"].iloc[0]) if len(cand) else np.nan
+        direction = "down (sweep up)" if a_to < a_here else "up (sweep down)"
+        rows.append({"Omega_jump": Om, "a_before": a_here, "a_after": a_to,
+                     "direction": direction})
+    return pd.DataFrame(rows, columns=["Omega_jump", "a_before", "a_after", "direction"])
+
+
+def harmonic_sweep(model: NonlinearModel, Y: float, omegas, settle_periods: int = 20,
+                   measure_periods: int = 5, rtol: float = 1e-7,
+                   method: str = "DOP853") -> pd.DataFrame:
+    """Stepped-sine sweep of the full 2-DoF model with y = Y sin Ωt (m, rad/s).
+
+    ``omegas`` is visited in the given order (ascending = sweep up); each step starts from
+    the previous final state, integrates ``settle_periods`` periods, then measures the
+    half peak-to-peak of x1 and x2 over ``measure_periods`` periods.  Uses ``model.rhs``
+    with solve_ivp (``method``; use "LSODA" for the stiff printed set, c1 = 37.5 kN s/m).
+    Returns ``Omega, x1_amp, x2_amp`` (m).
+    """
+    from scipy.integrate import solve_ivp
+
+    x = np.zeros(4)
+    out = []
+    for Om in omegas:
+        Tp = 2 * math.pi / Om
+        t0 = 0.0
+        fun = lambda tt, xx: model.rhs(tt, xx, np.array([Y * math.sin(Om * tt)]),  # noqa
+                                       np.array([Y * Om * math.cos(Om * tt)]))
+        sol = solve_ivp(fun, (t0, settle_periods * Tp), x, method=method, rtol=rtol,
+                        atol=1e-10)
+        x = sol.y[:, -1]
+        t1 = settle_periods * Tp
+        te = np.linspace(t1, t1 + measure_periods * Tp, 40 * measure_periods + 1)
+        sol = solve_ivp(fun, (t1, te[-1]), x, method=method, rtol=rtol, atol=1e-10,
+                        t_eval=te)
+        x = sol.y[:, -1]
+        amp = (sol.y[:2].max(axis=1) - sol.y[:2].min(axis=1)) / 2
+        out.append({"Omega": float(Om), "x1_amp": amp[0], "x2_amp": amp[1]})
+    return pd.DataFrame(out)
+
+
+# --------------------------------------------------------------------------------------------
+def thin_knots(knots: pd.DataFrame) -> pd.DataFrame:
+    """Drop interior knots on flat road (value equal to both neighbours): exact for the
+    piecewise-linear road, and the nonlinear simulator restarts solve_ivp only where needed."""
+    v = knots.to_numpy(float)
+    keep = np.ones(len(knots), bool)
+    same_prev = np.all(v[1:-1] == v[:-2], axis=1)
+    same_next = np.all(v[1:-1] == v[2:], axis=1)
+    keep[1:-1] = ~(same_prev & same_next)
+    out = knots[keep]
+    out.attrs = dict(knots.attrs)
+    return out
+
+
+def crossing(model: NonlinearModel, hump: str, speed_kmh: float = SPEED_KMH,
+             t_end: float = 3.0, dt: float = 5e-3, lead: float = 0.5) -> pd.DataFrame:
+    """Time response to one crossing of a Tab. 2 hump at ``speed_kmh`` (km/h).
+
+    The tyre reaches the hump after ``lead`` s.  Returns the :func:`bumplib.simulate` frame
+    (x1, x2, their rates and accelerations, y) plus ``tyre_force`` (N, dynamic).
+    """
+    from ..simulate import simulate
+
+    V = roads.kmh(speed_kmh)
+    prof = hump_profile(hump, x0=V * lead)
+    knots = thin_knots(roads.wheel_inputs(model, profile=prof, speed=V, t_end=t_end, dt=dt))
+    res = simulate(model, knots, t_end=t_end, dt=dt)
+    k2, c2 = model.params["k_2"], model.params["c_2"]
+    ydot = np.gradient(res["y"].to_numpy(), res.index.to_numpy())
+    res["tyre_force"] = k2 * (res["y"] - res["x2"]) + c2 * (ydot - res["x2_dot"])
+    return res
+
+
+def crossing_metrics(res: pd.DataFrame, params) -> dict:
+    """Peak numbers of one :func:`crossing`: body displacement (m), |acceleration| (m/s²),
+    minimum total tyre force (N, static m-weight + dynamic; < 0 means the wheel lifts off,
+    where a bilateral tyre spring is no longer valid)."""
+    static = (params["m_1"] + params["m_2"]) * STANDARD_GRAVITY
+    return {"x1_peak [m]": float(res["x1"].max()),
+            "x1_ddot_peak [m/s²]": float(res["x1_ddot"].abs().max()),
+            "x2_peak [m]": float(res["x2"].max()),
+            "min tyre force [N]": float(static + res["tyre_force"].min())}
+
+
+def plot_frc(ax, df: pd.DataFrame, column: str = "a", scale: float = 1e3, label=None,
+             color=None):
+    """Draw a :func:`frequency_response_curve`: stable solid, unstable dashed (mm)."""
+    y = df[column].to_numpy() * scale
+    x = df["Omega"].to_numpy()
+    st = df["stable"].to_numpy()
+    line, = ax.plot(np.where(st, x, np.nan), np.where(st, y, np.nan), "-", color=color,
+                    label=label, lw=1.4)
+    ax.plot(np.where(~st, x, np.nan), np.where(~st, y, np.nan), "--", color=line.get_color(),
+            lw=1.0, label=None if label is None or st.all() else f"{label} (unstable)")
+    return line
+
+
+def sweep_figure(curves: dict, sweeps: dict, title: str, column: str = "a"):
+    """FRC(s) with up/down stepped-sine sweep points; ``sweeps = {label: (up, down)}``."""
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 3.6), dpi=80)
+    for label, df in curves.items():
+        plot_frc(ax, df, column, label=f"MMS {label}")
+    for label, (up, down) in sweeps.items():
+        ax.plot(up["Omega"], up["x2_amp"] * 1e3, "^", ms=5, mfc="none",
+                label=f"sweep up {label}")
+        ax.plot(down["Omega"], down["x2_amp"] * 1e3, "v", ms=5, mfc="none",
+                label=f"sweep down {label}")
+    ax.axvspan(*WINDOW, color="0.9", zorder=0)
+    ax.set_xlabel("Ω [rad/s]  (σ = Ω − ωn)")
+    ax.set_ylabel("wheel amplitude [mm]")
+    ax.set_title(title, fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig, ax
