@@ -1,0 +1,184 @@
+"""Singh & Singh 2023 7-DoF full car: errata table, matrices, hand derivation, helpers."""
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+import sympy as sm
+
+import bumplib as bl
+from bumplib.lagrange import errata_coverage, load_errata, t
+from bumplib.models import singh_2023 as S
+
+
+@pytest.fixture(scope="module")
+def sym():
+    return S.system()
+
+
+@pytest.fixture(scope="module")
+def params():
+    return bl.load_params("singh_2023")
+
+
+@pytest.fixture(scope="module")
+def model(params):
+    return S.build(params)
+
+
+def test_errata_table_is_current(sym):
+    diff = sym.errata(S.printed_equations())
+    uncovered, stale = errata_coverage(diff, load_errata("singh_2023"))
+    assert uncovered.empty, f"diff rows missing from data/errata/singh_2023.csv:\n{uncovered}"
+    assert stale.empty, f"errata rows the diff no longer finds:\n{stale}"
+
+
+def test_errata_kinds_match_coefficients(sym):
+    """A 'missing-term' row has printed 0, an 'extra-term' row has corrected 0."""
+    er = load_errata("singh_2023")
+    named = er[er["term"] != ""]
+    assert (named.loc[named["kind"] == "extra-term", "corrected"] == "0").all()
+    missing = named[named["kind"] == "missing-term"]
+    # own-coordinate rows may be 'missing-term' with a non-zero printed part (tyre missing)
+    tyre_only = missing["printed"] != "0"
+    assert all(sm.simplify(sm.sympify(c) - sm.sympify(p)) in (sm.Symbol("k_t"), sm.Symbol("c_t"))
+               for p, c in zip(missing.loc[tyre_only, "printed"],
+                               missing.loc[tyre_only, "corrected"]))
+
+
+def test_matrices_symmetric_and_definite(model):
+    for name in ("M", "C", "K"):
+        A = getattr(model, name)
+        assert np.allclose(A, A.T), f"{name} is not symmetric"
+    assert np.all(np.linalg.eigvalsh(model.M) > 0)
+    assert np.all(np.linalg.eigvalsh(model.K) > -1e-9 * np.abs(model.K).max())
+    assert np.all(np.linalg.eigvalsh(model.C) > -1e-9 * np.abs(model.C).max())
+    # with tyres the car is held: K positive definite, all seven frequencies > 0
+    assert np.all(np.linalg.eigvalsh(model.K) > 0)
+
+
+def test_front_left_wheel_by_hand(sym):
+    """Newton for the FL wheel: m_uf z̈ = −k_f(z_fl − z_c) − c_f(ż_fl − ż_c) − k_t(z_fl − r) − c_t(ż_fl − ṙ)."""
+    p = S.parameters()[0]
+    z, th, ph, zfl, *_ = S.coordinates()
+    r = S.inputs()[0]
+    zc = z - p["a"] * th + p["tw_f"] / 2 * ph
+    d = lambda f: f.diff(t)  # noqa: E731
+    expected = (p["m_uf"] * zfl.diff(t, 2) + p["k_f"] * (zfl - zc) + p["c_f"] * (d(zfl) - d(zc))
+                + p["k_t"] * (zfl - r) + p["c_t"] * (d(zfl) - d(r)))
+    assert sm.simplify(sym.equation("z_fl") - sm.expand(expected)) == 0
+
+
+def test_bounce_and_pitch_by_hand(sym):
+    """Body bounce and pitch: sums of the four suspension forces and their moments."""
+    p = S.parameters()[0]
+    z, th, ph, *wh = S.coordinates()
+    zc = S.corner_heights(z, th, ph)
+    d = lambda f: f.diff(t)  # noqa: E731
+    F = {w: p["k_" + w[0]] * (zc[w] - q) + p["c_" + w[0]] * (d(zc[w]) - d(q))
+         for w, q in zip(S.WHEELS, wh)}
+    bounce = p["m_s"] * z.diff(t, 2) + sum(F.values())
+    # nose-down pitch: a force F pushing the body down at x (forward of G) pitches it nose-down
+    arm = {"fl": p["a"], "fr": p["a"], "rl": -p["b"], "rr": -p["b"]}
+    pitch = p["I_p"] * th.diff(t, 2) - sum(arm[w] * F[w] for w in S.WHEELS)
+    assert sm.simplify(sym.equation("z") - sm.expand(bounce)) == 0
+    assert sm.simplify(sym.equation("theta") - sm.expand(pitch)) == 0
+
+
+def test_static_equilibrium_carries_the_weight(model, params):
+    """Tyre preloads add up to the total weight and split by the lever rule."""
+    st = {w: model.outputs[f"tyre_force_{w}"].static for w in S.WHEELS}
+    total = params["m_s"] + 2 * params["m_uf"] + 2 * params["m_ur"]
+    assert math.isclose(sum(st.values()), total * 9.80665, rel_tol=1e-9)
+    front_body = params["m_s"] * params["b"] / (params["a"] + params["b"]) / 2
+    assert math.isclose(st["fl"], (front_body + params["m_uf"]) * 9.80665, rel_tol=1e-9)
+
+
+def test_published_transcription():
+    main = S.published_main()
+    assert len(main) == 30
+    assert set(main.index.get_level_values("height")) == set(S.HEIGHTS)
+    tab = S.published_tables()
+    assert len(tab) == 30 + 23  # 23 further amplitude/time pairs in Tables 5 and 6
+
+
+def test_flag_rows_finds_the_contradictions():
+    f = S.flag_rows()
+    rules = set(f["rule"])
+    assert {"table vs text", "negative time", "implausibly large", "time out of order"} <= rules
+    assert any("0.42" in d for d in f["detail"])
+    assert any("-0.55" in d for d in f["detail"])
+
+
+def test_die_out_time_definitions():
+    tt = np.linspace(0, 10, 10001)
+    z = 0.1 * np.exp(-tt) * np.cos(2 * np.pi * tt)
+    # envelope 0.1 e^{-t} falls below 2 % of 0.1 at t = ln 50 = 3.91 s; the last excursion
+    # above the band is a cosine crest before that
+    d2 = S.die_out_time(tt, z, 0.02)
+    assert 3.0 < d2 <= math.log(50) + 1e-3
+    assert S.die_out_time(tt, z, 0.05) < d2
+    assert S.die_out_time(tt, z, 0.0005, relative=False) > d2
+    assert math.isnan(S.die_out_time(tt, np.cos(tt), 0.02))
+
+
+def test_lobes_and_secondary_extrema():
+    tt = np.linspace(0, 4, 4001)
+    z = np.sin(2 * np.pi * tt) * np.exp(-tt)
+    lb = S.lobes(tt, z, after=0.0)
+    assert np.allclose(np.sign(lb["z"].to_numpy()), [1, -1, 1, -1, 1, -1, 1, -1][:len(lb)])
+    res = pd.DataFrame({"t_bump": tt, "z": z})
+    sec = S.secondary_extrema(res)
+    assert sec.index[0] == 1 and sec["z"].iloc[0] < 0
+
+
+def test_bump_response_is_linear_in_height(model):
+    """The basis of the cheap hypothesis fits: response ∝ bump height."""
+    r1 = S.run_case(model, 0.05, 50, "haversine", 10.0, dt=2e-3, settle=2.0)
+    r2 = S.run_case(model, 0.10, 50, "haversine", 10.0, dt=2e-3, settle=2.0)
+    assert np.allclose(2 * r1["z"].to_numpy(), r2["z"].to_numpy(), atol=1e-12)
+
+
+def test_bump_shapes_and_errors(model):
+    assert math.isclose(float(S.bump("arc", 0.1).height(np.array([S.IRC99_CHORD / 2]))[0]), 0.1)
+    assert S.final_height("step", 0.1) == 0.1 and S.final_height("arc", 0.1) == 0.0
+    with pytest.raises(ValueError, match="needs a length"):
+        S.bump("haversine", 0.1)
+    with pytest.raises(ValueError, match="unknown bump shape"):
+        S.bump("pothole", 0.1)
+
+
+def test_step_settles_to_the_step_height(model):
+    res = S.run_case(model, 0.05, 50, "step", dt=2e-3, settle=6.0)
+    assert abs(res["z"].iloc[-1] - 0.05) < 1e-4
+    m = S.case_metrics(res, "step", 0.05)
+    assert m["peak"] > 0.05 and np.isfinite(m["die_2pct"])
+
+
+def test_linear_floor_is_a_lower_bound():
+    ratios, floor = S.linear_floor()
+    # no other per-speed ratio does better than the least-squares one
+    for bump_ in (0.98, 1.0, 1.02):
+        assert S.misfit(ratios * bump_) >= floor - 1e-12
+    assert 0.05 < floor < 0.2
+
+
+def test_run_cases_sweep_equals_loop(model):
+    kw = dict(heights=(0.05,), speeds_kmh=(25, 125), shape="arc", dt=2e-3, settle=3.0)
+    a = S.summarise(S.run_cases(model, engine="sweep", **kw))
+    ls = S.run_cases(model, engine="loop", **kw)
+    b = S.summarise(ls)
+    # both sample the smooth hump on the grid; wheel_inputs adds its end points as knots: O(dt²)
+    assert np.allclose(a["peak"], b["peak"], rtol=1e-4)
+    assert np.allclose(a[["t_peak", "die_2pct", "die_5pct"]], b[["t_peak", "die_2pct", "die_5pct"]],
+                       atol=2 * 2e-3)
+    sw = S.run_cases(model, engine="sweep", **kw)
+    assert set(sw.attrs["wheel_lift"]) == set(ls.attrs["wheel_lift"])
+
+
+def test_peak_ratios_match_single_runs(model):
+    pr = S.peak_ratios(model, "haversine", 15.0, speeds_kmh=(50,), dt=2e-3, settle=3.0)
+    res = S.run_case(model, 0.1, 50, "haversine", 15.0, dt=2e-3, settle=3.0)
+    m = S.case_metrics(res, "haversine", 0.1)
+    assert math.isclose(pr.loc[50, "ratio"], m["peak"] / 0.1, rel_tol=1e-6)
+    assert math.isclose(pr.loc[50, "t_peak"], m["t_peak"], abs_tol=1e-9)
