@@ -165,3 +165,30 @@ def test_recording_alignment_recovers_a_known_shift(params):
     table = sk.compare_maxima(recs, sims, shifts)
     pel = table.loc[(20, "pelvis", "max")]
     assert abs(pel["diff_pct"]) < 2.0 and pel["n_records"] == 1
+
+
+def test_fig13_14_names_the_recording_source():
+    """Every plot of synthetic recordings must say so (legend and titles)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import pandas as pd
+
+    idx = pd.MultiIndex.from_tuples([(10, "pelvis", "max"), (10, "pelvis", "min")],
+                                    names=["speed_kmh", "point", "extreme"])
+    table = pd.DataFrame({"measured_mean_g": [0.3, -0.4], "measured_lo_g": [0.2, -0.5],
+                          "measured_hi_g": [0.4, -0.3], "model_g": [0.36, -0.54],
+                          "diff_pct": [20.0, 35.0]}, index=idx)
+    fig, (ax1, ax2) = sk.fig13_14(table, source="synthetic")
+    labels = [t.get_text() for t in ax1.get_legend().get_texts()]
+    assert any("synthetic" in s for s in labels), labels
+    assert "synthetic" in ax1.get_title() and "synthetic" in ax2.get_title()
+    assert "Fig. 13" in ax1.get_title() and "Fig. 14" in ax2.get_title()
+    plt.close(fig)
+
+
+def test_infer_speed_refuses_a_bracket_without_crossing(params):
+    m = sk.build(sk.as_simulated(params))
+    with pytest.raises(ValueError, match="not crossed"):
+        sk.infer_speed(m, "F_rear_pp", 1e6, (20.0, 21.0))

@@ -1,8 +1,9 @@
 """Skoda half car with a Muksian–Nash seated passenger: 12 DoF (seed 002, notebook 03).
 
 Source: "Preliminary studies of vertical acceleration of a passenger car passing through
-the speed bump for various driving speeds" (Scientific Journal of Silesian University of
-Technology, Series Transport; seed 002).  Model Fig. 6, parameters Tab. 3, road Eqs (1)-(3),
+the speed bump for various driving speeds" (seed 002; authors, year and venue are not in the
+seed text — the layout suggests the Scientific Journal of Silesian University of Technology,
+Series Transport, unconfirmed).  Model Fig. 6, parameters Tab. 3, road Eqs (1)-(3),
 Lagrange Eq. (4), printed equations of motion Eqs (5)-(7).  The body heave and pitch
 equations are not printed; they are derived here from T, V, D.
 
@@ -468,7 +469,7 @@ def fig12_accelerations(runs: dict, t_window=(0.0, 2.5)):
     for ax, (v, res) in zip(axes[:, 0], runs.items()):
         for point, col in POINTS.items():
             ax.plot(res.index, res[col] / G_N, lw=1, label=point)
-        ax.set_ylabel("[g]")
+        ax.set_ylabel("acceleration [g]")
         ax.set_title(f"{v} km/h (up positive)", fontsize=9)
         ax.grid(alpha=0.3)
         ax.set_xlim(*t_window)
@@ -499,7 +500,9 @@ def fig_speed_sweep(sweep: pd.DataFrame, published: dict | None = None):
     for ax in (ax1, ax2):
         ax.set_xlabel("speed [km/h]")
         ax.grid(alpha=0.3)
-    ax1.legend(fontsize=8, title="lines: model, o: Sec. 5", title_fontsize=8)
+    ax1.legend(fontsize=8, title="lines: model, o: Sec. 5 at nominal speed", title_fontsize=8)
+    ax1.set_title("Sec. 5 accelerations vs model speed sweep", fontsize=9)
+    ax2.set_title("Sec. 5 rear force vs model speed sweep", fontsize=9)
     fig.tight_layout()
     return fig, (ax1, ax2)
 
@@ -642,8 +645,12 @@ def fig_measured_overlay(recordings: dict, sims: dict, shifts: dict, t_window=(0
     return fig, axes
 
 
-def fig13_14(table: pd.DataFrame):
-    """Fig. 13 (maxima measured vs model) and Fig. 14 (percentage differences) side by side."""
+def fig13_14(table: pd.DataFrame, source: str = "measured"):
+    """Fig. 13 (maxima measured vs model) and Fig. 14 (percentage differences) side by side.
+
+    ``source`` names the recordings in the legend and titles ("synthetic" for the shipped
+    ``*.synthetic.*`` files: every plot of synthetic data must say so).
+    """
     import matplotlib.pyplot as plt
 
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10.0, 3.6), dpi=80)
@@ -651,13 +658,17 @@ def fig13_14(table: pd.DataFrame):
     x = np.arange(len(table))
     err = np.vstack([table["measured_mean_g"] - table["measured_lo_g"],
                      table["measured_hi_g"] - table["measured_mean_g"]])
-    ax1.bar(x - 0.2, table["measured_mean_g"], 0.4, yerr=err, label="recordings (mean, range)")
+    ax1.bar(x - 0.2, table["measured_mean_g"], 0.4, yerr=err,
+            label=f"{source} recordings (mean, range over runs)")
     ax1.bar(x + 0.2, table["model_g"], 0.4, label="model")
     ax2.bar(x, table["diff_pct"], 0.6, color="C2")
     ax2.axhline(22, color="k", ls=":", lw=1)
     ax2.axhline(-22, color="k", ls=":", lw=1, label="±22 % (paper, Fig. 14)")
     ax1.set_ylabel("extreme acceleration [g]")
-    ax2.set_ylabel("|model| − |measured| [%]")
+    ax2.set_ylabel("(|model| − |recorded|) / |recorded| [%]")
+    ax1.set_title(f"Fig. 13 style: extreme accelerations, {source} recordings vs model",
+                  fontsize=9)
+    ax2.set_title(f"Fig. 14 style: differences, model vs {source} recordings", fontsize=9)
     for ax in (ax1, ax2):
         ax.set_xticks(x)
         ax.set_xticklabels(labels, rotation=90, fontsize=7)
