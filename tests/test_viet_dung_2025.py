@@ -1,5 +1,6 @@
 """Viet Dung 2025 8-DoF full car + seat: errata table, matrices, hand derivation, roads."""
 import numpy as np
+import pandas as pd
 import pytest
 import sympy as sm
 
@@ -127,3 +128,30 @@ def test_speed_loss():
     assert vd.speed_loss(30 / 3.6, 0.15) * 3.6 == pytest.approx(0.6423, abs=1e-4)
     with pytest.raises(ValueError, match="cannot climb"):
         vd.speed_loss(1.0, 0.15)
+
+
+def test_phone_kinematics_match_seat_mount(model):
+    """body_point_acceleration's a_z at the seat mount (r_x ahead, r_y left) is the model's Z_c''."""
+    p = bl.load_params("viet_dung_2025")
+    res = bl.simulate(model, vd.road_inputs(model, "semi-sine", t_end=2.5), t_end=2.5)
+    a = vd.body_point_acceleration(res, x=p["r_x"], y=p["r_y"], h=0.0)
+    assert np.max(np.abs(a["az"] - res["Z_c_ddot"])) < 1e-9 * np.max(np.abs(res["Z_c_ddot"]))
+    assert np.max(np.abs(a["az"])) > 1.0                     # the bumps were actually crossed
+    # a tilt alone reads as -g times the angle on the tilted axes (no motion, h = 0)
+    still = res.assign(theta=0.01, phi=-0.02, theta_ddot=0.0, phi_ddot=0.0, Z_ddot=0.0)
+    b = vd.body_point_acceleration(still, x=1.0, y=1.0, h=0.0, g=10.0)
+    assert np.allclose(b["ax"], -0.1) and np.allclose(b["ay"], 0.2) and np.allclose(b["az"], 0.0)
+
+
+def test_burst_count_counts_bursts():
+    tt = np.arange(0, 8, 1e-3)
+    bursts = sum(np.exp(-((tt - c) / 0.08) ** 2) for c in (1.2, 2.64, 4.08, 5.52))
+    s = pd.Series(bursts * np.sin(2 * np.pi * 10 * tt), index=tt)
+    assert vd.burst_count(s) == 4
+    assert vd.burst_count(s.where(tt < 3.5, 0.0)) == 2
+
+
+def test_max_wheel_acceleration():
+    df = pd.DataFrame({f"Z_{w}_ddot": [0.0, k + 1.0] for k, w in enumerate(vd.WHEELS)})
+    df["Z_2R_ddot"] = [-9.0, 0.0]
+    assert vd.max_wheel_acceleration(df) == 9.0

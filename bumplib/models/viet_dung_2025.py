@@ -74,6 +74,20 @@ def _sym():
     return parameters()[0]
 
 
+SI_UNITS = {"mass": "kg", "inertia": "kg m²", "stiffness": "N/m", "damping": "N s/m", "length": "m"}
+
+
+def parameter_table(params) -> pd.DataFrame:
+    """Tab. 1 for display: value (SI), unit and whether an assumption applies, one row per name."""
+    _, kinds = parameters()
+    unit = {s.name: SI_UNITS[k] for s, k in kinds.items()}
+    names = [n for n in params if n in unit]
+    return pd.DataFrame({"value (SI)": [params[n] for n in names], "unit": [unit[n] for n in names],
+                         "assumed / note": ["yes, see below" if n in params.assumptions else ""
+                                            for n in names]},
+                        index=pd.Index(names, name="Tab. 1"))
+
+
 def coordinates():
     """The eight dynamicsymbols in the order of the equations."""
     return dynamicsymbols(" ".join(COORDINATES))
@@ -558,6 +572,11 @@ def min_tyre_forces(model, results) -> pd.Series:
                       for name, o in model.tyre_forces.items()})
 
 
+def max_wheel_acceleration(results) -> float:
+    """Largest |Z_i''| (m/s²) of the four wheels over a simulation (divide by g for 'g')."""
+    return float(results[[f"Z_{w}_ddot" for w in WHEELS]].abs().max().max())
+
+
 # --------------------------------------------------------------------------------------------
 # figures 5-22
 
@@ -601,13 +620,15 @@ def plot_figures(results: dict, kind: str, xlim=(0, 10)):
 
 
 def peak_table(results: dict) -> pd.DataFrame:
-    """Max and min of every plotted quantity per profile: rows quantity, columns (kind, stat)."""
+    """Max and min of every plotted quantity per profile: rows "quantity [unit]", columns
+    (kind, stat)."""
     cols = [c for _, cs, _ in PANELS for c, _ in cs]
+    units = {c: unit for _, cs, unit in PANELS for c, _ in cs}
     out = {}
     for kind, res in results.items():
         out[(kind, "max")] = res[cols].max()
         out[(kind, "min")] = res[cols].min()
-    return pd.DataFrame(out)
+    return pd.DataFrame(out).rename(index=lambda c: f"{c} [{units[c]}]")
 
 
 # --------------------------------------------------------------------------------------------
