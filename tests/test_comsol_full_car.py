@@ -126,3 +126,30 @@ def test_calibrate_one_unknown_stays_at_the_stored_optimum(params):
     assert float((res**2).sum() / 2) <= float((cf.residuals(params, SPEED)**2).sum() / 2) + 1e-6
     with pytest.raises(KeyError, match="calibrated unknown"):
         cf.with_values(params, {"M": 1.0})
+
+
+def test_parameter_table_states_unit_and_basis_of_every_value(params):
+    tab = cf.parameter_table(params)
+    assert len(tab) == len(params)
+    assert (tab["unit"] != "?").all(), tab.index[tab["unit"] == "?"].tolist()
+    assert tab["basis"].str.strip().str.len().gt(0).all()
+    assert set(tab.index[tab["calibrated"]]) == set(cf.FITTED)
+    marked = {n for n in tab.index if "CALIBRATED" in tab.loc[n, "basis"]}
+    assert marked == set(cf.FITTED)  # the TOML marks exactly the fitted values
+
+
+def test_apparent_frequency_of_a_pure_harmonic_is_its_frequency():
+    f, amp = 1.7, 0.01
+    w = 2 * np.pi * f
+    pk = pd.Series({"heave": amp, "heave_vel": w * amp, "pitch": amp, "pitch_rate": w * amp,
+                    "roll": amp, "roll_rate": w * amp, "seat_disp": amp, "seat_acc": w**2 * amp})
+    assert np.allclose(cf.apparent_frequencies(pk).to_numpy(), f)
+    # the paper's rectangular pitch is 3.7 times "faster" than its heave (notebook Sec. 3)
+    app = cf.apparent_frequencies(cf.published_peaks("rect"))
+    assert app["pitch: theta_dot/theta"] / app["heave: Z_dot/Z"] == pytest.approx(3.746, abs=1e-3)
+
+
+@pytest.mark.parametrize("a_peak, label", [(0.2, "excellent"), (1.0, "better than so-so"),
+                                           (1.914, "worse than so-so"), (2.2, "terrible")])
+def test_de_winkel_label(a_peak, label):
+    assert cf.de_winkel_label(a_peak) == label

@@ -348,3 +348,79 @@ def calibrate(params, speed, names=FITTED, t_end=3.0, dt=2e-3, max_nfev=25):
     sol = least_squares(fun, x0, bounds=(lo, hi), max_nfev=max_nfev, diff_step=1e-3)
     values = dict(zip(names, np.exp(sol.x)))
     return values, residuals(with_values(params, values), speed, t_end, dt), sol
+
+
+# ------------------------------------------------------------------------------------------
+# helpers of the notebook's tables
+
+_UNITS = {"mass": "kg", "inertia": "kg m²", "stiffness": "N/m", "damping": "N s/m", "length": "m"}
+_ROAD_UNITS = {"h_rect": "m", "L_rect": "m", "h_sine": "m", "L_sine": "m",
+               "period_ratio_cont": "-", "n_cont": "-"}
+
+
+def parameter_table(params) -> pd.DataFrame:
+    """The parameter set as a table: value (SI), unit, calibrated (bool) and the stated basis."""
+    _, kinds = symbols()
+    units = {s.name: _UNITS[k] for s, k in kinds.items()} | _ROAD_UNITS
+    tab = params.table()
+    tab.insert(1, "unit", [units.get(n, "?") for n in tab.index])
+    tab.insert(2, "calibrated", [n in FITTED for n in tab.index])
+    return tab.rename(columns={"assumption": "basis"})
+
+
+def apparent_frequencies(pk) -> pd.Series:
+    """"Apparent frequencies" (Hz) of a set of peaks (a Series keyed like :data:`PEAKS`, SI).
+
+    peak rate / peak value / 2π for heave, pitch and roll, and sqrt(peak acc / peak disp) / 2π
+    for the seat.  For a response dominated by one harmonic these equal its frequency; in a
+    bump transient they are only a time scale (peaks of value and rate need not coincide).
+    """
+    two_pi = 2 * np.pi
+    return pd.Series({"heave: Z_dot/Z": pk["heave_vel"] / pk["heave"] / two_pi,
+                      "pitch: theta_dot/theta": pk["pitch_rate"] / pk["pitch"] / two_pi,
+                      "roll: Phi_dot/Phi": pk["roll_rate"] / pk["roll"] / two_pi,
+                      "seat: sqrt(acc/disp)": np.sqrt(pk["seat_acc"] / pk["seat_disp"]) / two_pi})
+
+
+def published_peaks(kind: str) -> pd.Series:
+    """The published single-bump peaks of :data:`TARGETS` for ``kind`` (SI), as a Series."""
+    return pd.Series({q: v for (k, q), v in TARGETS.items() if k == kind})
+
+
+#: de Winkel et al.'s points on the acceleration scale as the paper quotes them (Sec. II-B,
+#: ref. [14]), m/s²: up to 0.28 "excellent", 1.23 the average "so-so", above 2.12 "terrible"
+DE_WINKEL = {"excellent": 0.28, "so-so": 1.23, "terrible": 2.12}
+
+
+def de_winkel_label(a_peak: float) -> str:
+    """The paper's reading of de Winkel's thresholds applied to a *peak* acceleration (m/s²)."""
+    if a_peak > DE_WINKEL["terrible"]:
+        return "terrible"
+    if a_peak > DE_WINKEL["so-so"]:
+        return "worse than so-so"
+    return "better than so-so" if a_peak > DE_WINKEL["excellent"] else "excellent"
+
+
+def range_claims(led, prefix, location, what, res, col, lo, hi, tol, status=None, note=""):
+    """A printed range "from lo to hi" of signal ``res[col]`` as two ledger rows (min, max)."""
+    unit = "N" if col.startswith("F") else "m/s^2"
+    for end, pub_v, ours in (("min", lo, res[col].min()), ("max", hi, res[col].max())):
+        led.claim(f"{prefix}_{end}", location, f"{what} {end}", unit, pub_v, ours, tol, note,
+                  status=status)
+
+
+def seat_metrics(acc, fs: float = 100.0, jerk_cutoff: float = 10.0) -> dict:
+    """Peak, ISO 2631-1 (W_k) a_w, MTVV, VDV and low-passed max jerk of a seat acceleration.
+
+    ``acc``: unweighted vertical acceleration (m/s², Series indexed by t in s) sampled at
+    ``fs`` Hz.  ``min_fs=fs`` tells :mod:`bumplib.comfort` that the W_k band above fs/2 is
+    missing on purpose (a 100 Hz phone record and the model resampled alike); the jerk is
+    taken after a ``jerk_cutoff`` Hz low pass (:func:`bumplib.comfort.jerk`).
+    """
+    from .. import comfort
+
+    kw = {"weighting": "Wk", "min_fs": fs}
+    return {"peak |a| [m/s²]": float(acc.abs().max()), "a_w (Wk) [m/s²]": comfort.rms(acc, **kw),
+            "MTVV [m/s²]": comfort.mtvv(acc, **kw), "VDV [m/s^1.75]": comfort.vdv(acc, **kw),
+            f"max |jerk|, {jerk_cutoff:g} Hz low pass [m/s³]":
+                float(comfort.jerk(acc, cutoff=jerk_cutoff).abs().max())}
