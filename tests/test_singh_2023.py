@@ -105,7 +105,13 @@ def test_published_transcription():
 def test_flag_rows_finds_the_contradictions():
     f = S.flag_rows()
     rules = set(f["rule"])
-    assert {"table vs text", "negative time", "implausibly large", "time out of order"} <= rules
+    assert {"table vs text", "negative time", "implausibly large", "time out of order",
+            "two die-out times"} <= rules
+    # the second die-out times of Sec. 5.4-5.5 are the times of their cases' last listed rows
+    tab = S.published_tables()
+    for _, d in S.published_text_dieout().iterrows():
+        case = tab[(tab["height"] == d["height"]) & (tab["speed_kmh"] == d["speed_kmh"])]
+        assert d["time"] in set(case["time"]) and d["time"] > case["time"].iloc[0]
     assert any("0.42" in d for d in f["detail"])
     assert any("-0.55" in d for d in f["detail"])
 
@@ -182,3 +188,37 @@ def test_peak_ratios_match_single_runs(model):
     m = S.case_metrics(res, "haversine", 0.1)
     assert math.isclose(pr.loc[50, "ratio"], m["peak"] / 0.1, rel_tol=1e-6)
     assert math.isclose(pr.loc[50, "t_peak"], m["t_peak"], abs_tol=1e-9)
+
+
+def test_errata_groups_are_consistent():
+    """Every row gets a group; each wheel equation lacks exactly the six body coefficients."""
+    er = load_errata("singh_2023")
+    groups = er.apply(S.errata_group, axis=1)
+    assert set(groups) <= set(S.ERRATA_GROUPS)
+    body = er[groups == S.ERRATA_GROUPS[0]]
+    assert (body.groupby("equation").size() == 6).all() and body["equation"].nunique() == 7
+    assert (body["printed"] == "0").all()
+    w2w = er[groups == S.ERRATA_GROUPS[3]]
+    assert (w2w["kind"] == "extra-term").all()
+    summary = S.errata_summary(er)
+    assert summary["rows"].sum() == len(er)
+    # explanations are specific: no two rows of Eqs (13)-(14) share one
+    eq1314 = er[er["equation"].isin(["Eq. (13)", "Eq. (14)"]) & (er["term"] != "")]
+    assert eq1314["explanation"].is_unique
+
+
+def test_claim_first_rows_statuses():
+    """60 rows; values the paper contradicts are not-reproducible, the rest computed."""
+    pub = S.published_main()
+    base = pd.DataFrame({"peak": pub.index.get_level_values("height").to_numpy(float),
+                         "die_2pct": pub["time"].to_numpy(float)}, index=pub.index)
+    led = bl.Ledger("singh_2023")
+    ids = S.claim_first_rows(led, base, 0.10, "test")
+    fr = led.frame().set_index("id")
+    assert len(ids) == 60 and set(ids) == set(fr.index)
+    # Tab. 7 125 km/h peak: text says 0.42 m -> contradiction; 0.100 m / 25 km/h die-out: two times
+    assert fr.loc["tab7_h150_v125_peak", "status"] == "not-reproducible"
+    assert fr.loc["tab5_h100_v25_dieout", "status"] == "not-reproducible"
+    # an unflagged die-out row equal to the published value is reproduced
+    assert fr.loc["tab2_h025_v25_dieout", "status"] == "reproduced"
+    assert (fr["status"] == "not-reproducible").sum() == 4 + 6   # 4 peaks, 6 die-out times

@@ -312,6 +312,24 @@ Sec. 5.6,0.150,125,0.42,1.5
 """
 
 
+#: A second, later die-out time the same paragraph gives for a case whose first-row "Time" it
+#: has just called the die-out time (Sec. 5.4: "at low speed (i.e., 25 km/hr) ... time taken was
+#: found larger up to 5.0 seconds, at 50km/hr ... with 4.5 seconds"; Sec. 5.5: "at low speed
+#: ... larger from 1.2 to 4.5 seconds and at 125 km/hr ... least up to 4.2 second").  Each
+#: equals the time of one of the last two listed rows of its case (Tables 5-6).
+PUBLISHED_TEXT_DIEOUT = """section,height,speed_kmh,time
+Sec. 5.4,0.100,25,5.0
+Sec. 5.4,0.100,50,4.5
+Sec. 5.5,0.125,25,4.5
+Sec. 5.5,0.125,125,4.2
+"""
+
+
+def published_text_dieout() -> pd.DataFrame:
+    """The second die-out times of Sec. 5.4-5.5 (s), one row per case."""
+    return pd.read_csv(io.StringIO(PUBLISHED_TEXT_DIEOUT))
+
+
 def published_tables() -> pd.DataFrame:
     """Tables 2-7 as printed: one row per amplitude/time pair (m, s)."""
     return pd.read_csv(io.StringIO(PUBLISHED_TABLES))
@@ -336,7 +354,9 @@ def flag_rows(max_bump: float = 2 * max(HEIGHTS)) -> pd.DataFrame:
     (2) a negative time; (3) a displacement larger than ``max_bump`` (default twice the
     largest bump, 0.30 m: a damped car overshoots a bump, but not by a factor of two) in the
     table or the text; (4) within a case, times out of order (the row whose removal restores the
-    order is flagged).
+    order is flagged); (5) the text gives a second, different die-out time for a case whose
+    first-row time it calls the die-out time (:data:`PUBLISHED_TEXT_DIEOUT`; detail starts
+    with "die-out", so it concerns the die-out reading of the "Time" only).
     """
     tab = published_tables()
     txt = published_text().set_index(["height", "speed_kmh"])
@@ -372,7 +392,113 @@ def flag_rows(max_bump: float = 2 * max(HEIGHTS)) -> pd.DataFrame:
                               "rule": "time out of order",
                               "detail": f"time {times[j]:g} s is out of order with the "
                                         f"neighbouring row's {other:g} s"})
+    for _, d in published_text_dieout().iterrows():
+        key = (d["height"], d["speed_kmh"])
+        r = tab[(tab["height"] == key[0]) & (tab["speed_kmh"] == key[1])
+                & (tab["row"] == 0)].iloc[0]
+        first = txt.loc[key, "time"]
+        if not math.isclose(first, d["time"], abs_tol=1e-9):
+            where = f"{r['table']} {r['height']:.3f} m, {r['speed_kmh']} km/h, row 0"
+            flags.append({"where": where,
+                          "rule": "two die-out times",
+                          "detail": f"die-out: {d['section']} text calls {first:g} s the die-out "
+                                    f"time, then says {d['time']:g} s (table {r['time']:g} s)"})
     return pd.DataFrame(flags, columns=["where", "rule", "detail"])
+
+
+def flag_index(flags: pd.DataFrame | None = None) -> dict:
+    """``{"Tab. 6 0.125 m, 25 km/h, row 1": [detail, ...]}`` from :func:`flag_rows`."""
+    flags = flag_rows() if flags is None else flags
+    out = {}
+    for _, f in flags.iterrows():
+        out.setdefault(f["where"], []).append(f["detail"])
+    return out
+
+
+def flag_note(flagged: dict, table: str, height: float, speed_kmh, row: int,
+              quantity: str) -> str:
+    """The flagged details of one table row that concern ``quantity`` ("amplitude"/"time")."""
+    where = f"{table} {height:.3f} m, {speed_kmh} km/h, row {row}"
+    return "; ".join(n for n in flagged.get(where, []) if n.startswith(quantity))
+
+
+def case_id(table: str, height: float, speed_kmh) -> str:
+    """Ledger id stem of one case, e.g. ``tab6_h125_v25``."""
+    return f"{table.replace('. ', '').lower()}_h{int(round(height * 1000)):03d}_v{speed_kmh}"
+
+
+def claim_first_rows(led, base: pd.DataFrame, tol: float, note: str, lift=(),
+                     flagged: dict | None = None) -> list:
+    """Ledger rows for the 30 first rows of Tables 2-7 (peak and "Time"); returns their ids.
+
+    Published maximum ↔ our peak of z; published Time ↔ our ±2 % die-out time
+    (``base`` from :func:`summarise`).  A value the paper contradicts (:func:`flag_rows`) is
+    ``not-reproducible``; ``lift`` holds the (height, speed) cases with wheel lift-off.
+    """
+    flagged = flag_index() if flagged is None else flagged
+    ids = []
+    for (h, v), row in published_main().iterrows():
+        ours, tab, cid = base.loc[(h, v)], row["table"], case_id(row["table"], h, v)
+        anote = flag_note(flagged, tab, h, v, 0, "amplitude")
+        lift_txt = (" Wheel lift-off in this case (linear model not physical there)."
+                    if (h, v) in lift else "")
+        led.claim(cid + "_peak", tab, f"max body displacement, {h:.3f} m bump, {v} km/h", "m",
+                  row["amplitude"], ours["peak"], tol,
+                  (f"Paper contradicts itself ({anote}). " if anote else "") + note + lift_txt,
+                  status="not-reproducible" if anote else None)
+        tnote = "; ".join(n for n in (flag_note(flagged, tab, h, v, 0, "time"),
+                                      flag_note(flagged, tab, h, v, 0, "die-out")) if n)
+        led.claim(cid + "_dieout", tab, f"die-out time (±2 % settling), {h:.3f} m bump, {v} km/h",
+                  "s", row["time"], ours["die_2pct"], tol,
+                  (f"Paper contradicts itself ({tnote}). " if tnote else "")
+                  + "Paper's time origin unknown; ours from the front wheels reaching the bump. "
+                  + note, status="not-reproducible" if tnote else None)
+        ids += [cid + "_peak", cid + "_dieout"]
+    return ids
+
+
+def claim_further_rows(led, runs: pd.DataFrame, base: pd.DataFrame, tol: float, note: str,
+                       flagged: dict | None = None) -> list:
+    """Ledger rows for the further amplitude/time pairs of Tables 5-6; returns their ids.
+
+    Row k ↔ lobe k after the maximum (:func:`secondary_extrema` of the case in ``runs``); a
+    printed "0.000 m" row ↔ our ±0.5 mm time (``base["die_05mm"]``); a row the paper
+    contradicts is ``not-reproducible``, as is a row later than our last lobe.
+    """
+    flagged = flag_index() if flagged is None else flagged
+    tabs = published_tables()
+    ids = []
+    for (tab, h, v), g in tabs[tabs["row"] > 0].groupby(["table", "height", "speed_kmh"]):
+        ours = secondary_extrema(runs[(runs["height"] == h) & (runs["speed_kmh"] == v)])
+        for _, r in g.iterrows():
+            k = int(r["row"])
+            cid = f"{case_id(tab, h, v)}_row{k}"
+            bad = flagged.get(f"{tab} {h:.3f} m, {v} km/h, row {k}", [])
+            if bad:
+                for q, unit, col in (("amplitude", "m", "z"), ("time", "s", "t")):
+                    led.claim(f"{cid}_{q}", tab, f"extremum {k} {q}, {h:.3f} m, {v} km/h", unit,
+                              r[q], float(ours[col].get(k, np.nan)), tol,
+                              "Paper contradicts itself: " + "; ".join(bad),
+                              status="not-reproducible")
+                    ids.append(f"{cid}_{q}")
+                continue
+            if r["amplitude"] == 0:
+                led.claim(f"{cid}_time", tab,
+                          f"time |z| < 0.5 mm (row {k} '0.000 m'), {h:.3f} m, {v} km/h", "s",
+                          r["time"], base.loc[(h, v), "die_05mm"], tol,
+                          "Printed 0.000 m read as |z| < 0.5 mm; ours from the bump contact. "
+                          + note)
+                ids.append(f"{cid}_time")
+                continue
+            have = k in ours.index
+            for q, unit, col in (("amplitude", "m", "z"), ("time", "s", "t")):
+                led.claim(f"{cid}_{q}", tab, f"extremum {k} {q}, {h:.3f} m, {v} km/h", unit, r[q],
+                          float(ours.loc[k, col]) if have else np.nan, tol,
+                          ("" if have else "our response has no lobe this late. ")
+                          + "Lobe k after the maximum; printed to 1 mm / 0.1 s. " + note,
+                          status=None if have else "not-reproducible")
+                ids.append(f"{cid}_{q}")
+    return ids
 
 
 # --------------------------------------------------------------------------------------------
@@ -736,13 +862,13 @@ def figure_grid(tidy: pd.DataFrame, column: str = "z", scale: float = 1e3,
         g = tidy[tidy["height"] == h]
         for v, gv in g.groupby("speed_kmh"):
             ax.plot(gv["t_bump"], gv[column] * scale, lw=1, label=f"{v} km/h")
-        ax.axhline(h * scale, color="k", lw=0.6, ls=":")
+        ax.axhline(h * scale, color="k", lw=0.6, ls=":", label="bump height")
         ax.set_title(f"Fig. {fig_no}: bump {h:.3f} m", fontsize=10)
         ax.set_xlim(-LEAD_TIME, t_max)
         ax.grid(alpha=0.3)
         ax.set_ylabel(f"{column} [{unit}]")
     for ax in axes[-1]:
-        ax.set_xlabel("time since the front wheels reach the bump [s]")
+        ax.set_xlabel("t from front wheels at bump [s]")
     axes.flat[0].legend(fontsize=7)
     if title:
         fig.suptitle(title)
@@ -750,11 +876,18 @@ def figure_grid(tidy: pd.DataFrame, column: str = "z", scale: float = 1e3,
     return fig, axes
 
 
-def comfort_map_figure(values: pd.DataFrame, title: str, unit: str):
-    """Heat map of a comfort metric over bump height (rows) × speed (columns)."""
-    import matplotlib.pyplot as plt
+def comfort_map_figure(values: pd.DataFrame, title: str, unit: str,
+                       paper_band: tuple | None = (50, 75)):
+    """Heat map of a comfort metric over bump height (rows) × speed (columns).
 
-    fig, ax = plt.subplots(figsize=(6.4, 3.8), dpi=80)
+    The lowest value of each row (the most comfortable speed for that bump) is boxed in red;
+    ``paper_band`` (km/h, inclusive; dashed orange) outlines the speeds the paper calls most
+    comfortable (Sec. 6: 50-75 km/h); ``None`` leaves it out.
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Rectangle
+
+    fig, ax = plt.subplots(figsize=(6.6, 4.1), dpi=80)
     im = ax.imshow(values.to_numpy(), origin="lower", aspect="auto", cmap="viridis")
     ax.set_xticks(range(values.shape[1]), [f"{c}" for c in values.columns])
     ax.set_yticks(range(values.shape[0]), [f"{r:.3f}" for r in values.index])
@@ -764,7 +897,108 @@ def comfort_map_figure(values: pd.DataFrame, title: str, unit: str):
         for j in range(values.shape[1]):
             ax.text(j, i, f"{values.iat[i, j]:.2g}", ha="center", va="center", color="w",
                     fontsize=8)
+    handles = []
+    for i, j in enumerate(np.argmin(values.to_numpy(), axis=1)):
+        box = ax.add_patch(Rectangle((j - 0.45, i - 0.45), 0.9, 0.9, fill=False, ec="red",
+                                     lw=1.5))
+    handles.append(box)
+    labels = ["lowest per bump height (ours)"]
+    if paper_band is not None:
+        cols = [k for k, c in enumerate(values.columns) if paper_band[0] <= c <= paper_band[1]]
+        band = ax.add_patch(Rectangle((min(cols) - 0.5, -0.5), len(cols), values.shape[0],
+                                      fill=False, ec="orange", lw=2, ls="--"))
+        handles.append(band)
+        labels.append(f"paper: best comfort {paper_band[0]}-{paper_band[1]} km/h (Sec. 6)")
+    ax.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2,
+              fontsize=7, frameon=False)
     fig.colorbar(im, ax=ax, label=unit)
     ax.set_title(title)
     fig.tight_layout()
     return fig, ax
+
+
+# --------------------------------------------------------------------------------------------
+# small notebook helpers
+
+def corner_damping_ratio(c: float, k: float, m_corner: float) -> float:
+    """ζ = c / (2 √(k m_corner)) of one suspension corner (c N s/m, k N/m, m kg)."""
+    return c / (2 * math.sqrt(k * m_corner))
+
+
+def body_mass_per_corner(params) -> dict:
+    """Static body mass on one front and one rear corner (kg), lever rule over a + b."""
+    wb = params["a"] + params["b"]
+    return {"front": params["m_s"] * params["b"] / wb / 2,
+            "rear": params["m_s"] * params["a"] / wb / 2}
+
+
+def coupled_coordinates(expr) -> str:
+    """Comma-separated coordinates and road inputs an expression involves (model order)."""
+    from ..lagrange import name_of
+
+    names = {name_of(f.expr if isinstance(f, sm.Derivative) else f)
+             for f in expr.atoms(sm.Function, sm.Derivative)}
+    return ", ".join(n for n in [*COORDINATES, *INPUTS] if n in names)
+
+
+def body_acceleration(res: pd.DataFrame, window=(-LEAD_TIME, 6.0),
+                      column: str = "z_ddot") -> pd.Series:
+    """Body acceleration (m/s²) in a window of ``t_bump`` (s), re-indexed to start at 0 s."""
+    g = res[(res["t_bump"] >= window[0] - 1e-9) & (res["t_bump"] <= window[1] + 1e-9)]
+    return pd.Series(g[column].to_numpy(), index=g["t_bump"].to_numpy() - window[0],
+                     name=column)
+
+
+# --------------------------------------------------------------------------------------------
+# errata, grouped for reading
+
+#: reading order of :func:`errata_group`
+ERRATA_GROUPS = (
+    "Eqs (1)-(12): body missing",
+    "Eqs (1)-(12): tyre and road missing",
+    "Eqs (1)-(12): own-wheel stiffness/damping",
+    "Eqs (1)-(12): wheel-to-wheel couplings",
+    "Eq. (13) bounce: signs, duplicate k2, misplaced dots",
+    "Eq. (14) pitch: k4 for k1, front sign, no bounce",
+    "Eqs (5)-(15): steps, illegible, cut off",
+    "Table-1, Sec. 4: missing or mis-unit inputs",
+    "Tabs 5-7, Sec. 6, abstract: contradictions",
+)
+_OWN = {"Eq. (1)": "z_fl", "Eq. (2)": "z_rl", "Eq. (3)": "z_fr", "Eq. (4)": "z_rr",
+        "Eq. (6)": "z_fl", "Eq. (11)": "z_fl", "Eq. (12)": "z_rr"}
+
+
+def errata_group(row) -> str:
+    """The group (one of :data:`ERRATA_GROUPS`) of one errata row, by rule on equation/term."""
+    eq, term = row["equation"], row["term"]
+    if term and eq in _OWN:
+        base = term.replace("_ddot", "").replace("_dot", "")
+        if base in ("z", "theta", "phi"):
+            return ERRATA_GROUPS[0]
+        if base.startswith("r_"):
+            return ERRATA_GROUPS[1]
+        return ERRATA_GROUPS[2] if base == _OWN[eq] else ERRATA_GROUPS[3]
+    if term and eq == "Eq. (13)":
+        return ERRATA_GROUPS[4]
+    if term and eq == "Eq. (14)":
+        return ERRATA_GROUPS[5]
+    if eq.startswith("Eq."):
+        return ERRATA_GROUPS[6]
+    if eq.startswith(("Table-1", "Sec. 4")):
+        return ERRATA_GROUPS[7]
+    return ERRATA_GROUPS[8]
+
+
+def errata_summary(errata: pd.DataFrame) -> pd.DataFrame:
+    """One row per :data:`ERRATA_GROUPS` entry: number of rows, where, kinds."""
+    g = errata.assign(group=errata.apply(errata_group, axis=1))
+    rows = {}
+    for name in ERRATA_GROUPS:
+        part = g[g["group"] == name]
+        if part.empty:
+            continue
+        rows[name] = {"rows": len(part),
+                      "where": " ".join(e.replace("Eq. ", "")
+                                        for e in dict.fromkeys(part["equation"])),
+                      "kinds": ", ".join(sorted(set(part["kind"])))}
+    return pd.DataFrame.from_dict(rows, orient="index").rename_axis("group")
