@@ -2,6 +2,7 @@
 import math
 
 import numpy as np
+import pandas as pd
 import pytest
 import sympy as sm
 
@@ -16,10 +17,25 @@ def sym():
 
 
 def test_errata_table_is_current(sym):
-    uncovered, stale = errata_coverage(sym.errata(at.printed_equations()),
-                                       load_errata("atepor_2020"))
+    # the equations of motion AND the slow flow Eqs. (21)-(24): one errata row per differing
+    # coefficient of either diff, and no row naming a term that no diff finds
+    diff = pd.concat([sym.errata(at.printed_equations()), at.eta_diff()], ignore_index=True)
+    uncovered, stale = errata_coverage(diff, load_errata("atepor_2020"))
     assert uncovered.empty, uncovered
     assert stale.empty, stale
+    assert len(at.errata_diff()) == len(diff) == 5 + 49
+
+
+def test_slow_flow_errata_rows_say_what_is_extra():
+    er = load_errata("atepor_2020")
+    eta = er[er["equation"].str.contains("eta")]
+    assert len(eta) == 49 and set(eta["kind"]) == {"extra-term"} and set(eta["corrected"]) == {"0"}
+    # the printed coefficient is recorded, and the explanation names the reason
+    printed = at.eta_diff().set_index(["equation", "term"])["printed"]
+    for row in eta.itertuples():
+        assert row.printed == printed[(row.equation, row.term)]
+        assert any(k in row.explanation for k in ("no slow flow", "second order in damping",
+                                                  "body amplitude", "body-coupling"))
 
 
 def test_errata_finds_the_forcing_and_damper_defects(sym):
@@ -166,7 +182,6 @@ def test_hump_profile_rejects_unknown():
 
 
 def test_thin_knots_keeps_the_road_exact():
-    import pandas as pd
     knots = pd.DataFrame({"y": [0, 0, 0, 0.05, 0.1, 0.1, 0.1, 0, 0, 0]},
                          index=pd.Index(np.arange(10) * 0.1, name="t"))
     thin = at.thin_knots(knots)
@@ -193,3 +208,58 @@ def test_body_cartesian_amplitudes_by_hand():
     q = -(c_1 * wn * r + sm.Rational(3, 4) * k_1 * a2 * s) / (m_1 * wn**2)
     assert sm.simplify(mms["body_pq"]["p"] - p) == 0
     assert sm.simplify(mms["body_pq"]["q"] - q) == 0
+
+
+def test_slow_flow_jacobian_and_stability():
+    mms = at.multiple_scales()
+    r, s = mms["symbols"]["r"], mms["symbols"]["s"]
+    m_2, k_1, c_1, c_2 = sm.symbols("m_2 k_1 c_1 c_2")
+    wn, sigma, Y = sm.symbols("omega_n sigma Y", positive=True)
+    J = sm.Matrix([mms["slow_flow"]["r"], mms["slow_flow"]["s"]]).jacobian([r, s])
+    mu, kap = (c_1 + c_2) / (2 * m_2), 3 * k_1 / (8 * m_2 * wn)
+    u = sigma - kap * (r**2 + s**2)
+    assert sm.expand(J.trace() + 2 * mu) == 0
+    assert sm.expand(J.det() - (mu**2 + u * (u - 2 * kap * (r**2 + s**2)))) == 0
+    # numerically: the middle branch of the illustration curve is unstable, the others stable
+    p = bl.load_params("atepor_2020").replace(c_1=37.5, c_2=0.0, k_1=2e7)
+    df = at.frequency_response_curve(p, 5e-4)
+    f = at.frc_params(p, 5e-4)
+    det = f["mu"] ** 2 + (df["sigma"] - f["kappa"] * df["a"] ** 2) * \
+        (df["sigma"] - 3 * f["kappa"] * df["a"] ** 2)
+    assert ((det > 0) == df["stable"]).all() and 0 < (~df["stable"]).sum() < len(df) / 2
+
+
+def test_tab3_is_not_a_solution_of_the_printed_eta():
+    for params in (at.printed_params(), bl.load_params("atepor_2020")):
+        res = at.tab3_residuals(params)
+        assert (res["eta at Tab. 3"].abs() > 0.4 * res["largest single term"]).all()
+    # and the residual is a real evaluation: at p = q = r = s = 0 every η is zero
+    eta = at.printed_eta()
+    z = dict.fromkeys(sm.symbols("p q r s", real=True), 0)
+    assert all(e.subs(z) == 0 for e in eta.values())
+
+
+def test_sweep_reports_unsettled_steps():
+    p = bl.load_params("atepor_2020").replace(c_1=37.5, c_2=0.0, k_1=2e7)
+    m = at.build(p)
+    # started from rest, 3 periods is far from settled (decay time 1/μ ≈ 1.9 s ≈ 18 periods)
+    short = at.harmonic_sweep(m, 5e-4, [58.0], settle_periods=3, measure_periods=3)
+    assert abs(short["x2_drift"].iloc[0]) > 0.05 * short["x2_amp"].iloc[0]
+
+
+def test_numeric_curve_satisfies_the_derived_frc_and_body_amplitude():
+    # frequency_response_curve evaluates closed forms; they must satisfy the SymPy results
+    mms = at.multiple_scales()
+    p = bl.load_params("atepor_2020").replace(c_1=37.5, c_2=0.0, k_1=2e7)
+    Y = 5e-4
+    names = ("m_1", "m_2", "k_1", "c_1", "c_2")
+    wn, sigma, Ys = sm.symbols("omega_n sigma Y", positive=True)
+    a = mms["symbols"]["a"]
+    vals = {sm.Symbol(n): p[n] for n in names}
+    vals.update({wn: math.sqrt(p["k_2"] / p["m_2"]), Ys: Y})
+    frc = sm.lambdify((a, sigma), mms["frc"].subs(vals), "numpy")
+    body = sm.lambdify(a, mms["body"].subs(vals), "numpy")
+    df = at.frequency_response_curve(p, Y)
+    scale = (vals[wn] * Y / (2 * df["a"])) ** 2                  # size of the terms
+    assert np.all(np.abs(frc(df["a"].to_numpy(), df["sigma"].to_numpy())) < 1e-9 * scale)
+    assert np.allclose(body(df["a"].to_numpy()), df["body"].to_numpy(), rtol=1e-12)

@@ -249,7 +249,11 @@ def multiple_scales() -> dict:
     ``slow_flow`` {r', s'} with A = (r + i s) e^{iσT1}/2, i.e. x2 = r cos Ωt − s sin Ωt
     ``body``     the body's O(ε) response amplitude at Ω as a function of the wheel amplitude a
     ``body_pq``  the body's Cartesian amplitudes p, q (x1 ≈ p cos Ωt − q sin Ωt) in r, s
-    ``frc``      the frequency-response relation F(a, σ) = 0 (steady state, phase eliminated)
+    ``frc``      the frequency-response relation F(a, σ) = 0 (steady state r' = s' = 0, phase
+                 eliminated; derived from ``slow_flow`` and asserted equal to
+                 (σ − κa²)² + μ² − (ωnY/2a)²)
+    ``jacobian`` the slow-flow Jacobian in r, s (``matrix``, derived) and its ``trace`` = −2μ
+                 and ``det`` = μ² + (σ − κa²)(σ − 3κa²) (closed forms asserted equal to it)
     """
     m_1, m_2, k_1, k_2, c_1, c_2, wn, sigma, Y, eps = _mms_symbols()
     T1 = sm.Symbol("T_1", real=True)
@@ -296,9 +300,11 @@ def multiple_scales() -> dict:
     im = sm.expand((sec - re) / sm.I)
     sol = sm.solve([re, im], [rd, sd], dict=True)[0]
     slow = {"r": sm.expand(sol[rd]), "s": sm.expand(sol[sd])}
-    # body at O(ε): m1 D0² x11 = c1 D0 x20 + k1 x20³ (E¹ part) -> amplitude vs wheel amp a
+    # body at O(ε): m1 D0² x11 = c1 D0 x20 + k1 x20³, read off the derived O(ε) x1 equation
     a = sm.Symbol("a", positive=True)
-    body_rhs = sm.expand(c_1 * D0(x20) + k_1 * x20**3).coeff(E, 1)
+    body_forcing = sm.expand(m_1 * D0(D0(x11)) - orders["x1"][1])
+    assert sm.expand(body_forcing - (c_1 * D0(x20) + k_1 * x20**3)) == 0
+    body_rhs = body_forcing.coeff(E, 1)                     # the part at e^{i ωn T0}
     X11_1 = body_rhs / (-m_1 * wn**2)                      # D0² -> −ωn²
     phi = sm.Symbol("phi", real=True)
     X11_a = X11_1.subs({A: a / 2 * sm.exp(sm.I * phi), Ab: a / 2 * sm.exp(-sm.I * phi)})
@@ -307,14 +313,25 @@ def multiple_scales() -> dict:
     pq = sm.expand(2 * X11_1.subs({A: Aexpr, Ab: Abexpr}) / ph)
     p_body = sm.expand(pq.subs(sm.I, 0))
     body_pq = {"p": p_body, "q": sm.expand((pq - p_body) / sm.I)}
-    # steady state: r' = s' = 0; eliminate the phase with r² + s² = a²
-    #   (slow flow = L(σ)[r, s] + cubic + forcing; at steady state |L r| = |forcing|)
+    # steady state r' = s' = 0: the forcing (−ωnY/2, only in r') balances the rest, so
+    # (r' − forcing)² + s'² = forcing²; it depends on r, s only through a² = r² + s²
+    forcing = sm.expand(slow["r"] - slow["r"].subs(Y, 0))
+    steady = sm.expand((slow["r"] - forcing) ** 2 + slow["s"] ** 2 - forcing**2)
     mu = (c_1 + c_2) / (2 * m_2)
-    nu = 3 * k_1 * a**2 / (8 * m_2 * wn)
-    frc = sm.expand((sigma - nu) ** 2 + mu**2 - (wn * Y / (2 * a)) ** 2)
+    kappa = 3 * k_1 / (8 * m_2 * wn)
+    u = sigma - kappa * (r**2 + s**2)
+    assert sm.expand(steady - ((mu**2 + u**2) * (r**2 + s**2) - (wn * Y / 2) ** 2)) == 0
+    nu = kappa * a**2
+    frc = sm.expand((sigma - nu) ** 2 + mu**2 - (wn * Y / (2 * a)) ** 2)   # steady / a²
+    # stability: Jacobian of the slow flow in r, s (derived), in closed form in a²
+    J = sm.Matrix([slow["r"], slow["s"]]).jacobian([r, s])
+    trace, det = sm.expand(J.trace()), sm.expand(J.det())
+    assert sm.expand(trace + 2 * mu) == 0
+    assert sm.expand(det - (mu**2 + u * (u - 2 * kappa * (r**2 + s**2)))) == 0
+    jac = {"trace": -2 * mu, "det": mu**2 + (sigma - nu) * (sigma - 3 * nu), "matrix": J}
     return {"orders": orders, "secular": secular, "slow_flow": slow, "body": body_amp,
-            "body_pq": body_pq,
-            "frc": frc, "symbols": dict(r=r, s=s, a=a, T1=T1, E=E, mu=mu, nu=nu)}
+            "body_pq": body_pq, "frc": frc, "jacobian": jac,
+            "symbols": dict(r=r, s=s, a=a, T1=T1, E=E, mu=mu, nu=nu, kappa=kappa)}
 
 
 def printed_eta() -> dict:
@@ -393,6 +410,38 @@ def eta_diff() -> pd.DataFrame:
     return pd.DataFrame(rows, columns=["equation", "term", "printed", "derived"])
 
 
+def errata_diff() -> pd.DataFrame:
+    """All term-by-term differences the errata table must cover: Eqs. (1)-(2) against the
+    derived equations (``system().errata``) and Eqs. (21)-(24) against :func:`derived_eta`."""
+    return pd.concat([system().errata(printed_equations()), eta_diff()], ignore_index=True)
+
+
+#: Tab. 3 "Amplitude Values" as printed (m)
+TAB3 = {"p": 0.001, "q": 0.00025, "r": 0.0003, "s": 0.002}
+
+
+def tab3_residuals(params) -> pd.DataFrame:
+    """The printed η1…η4 (Eqs. (21)-(24)) evaluated at Tab. 3's p, q, r, s for a parameter set.
+
+    Sec. IV says p, q, r, s solve Eqs. (21)-(24); if they did, each η would vanish.  Returns,
+    per equation, the value of η and the largest single term (both in m: ĉ/ωn is
+    dimensionless and ω1/ωn² is 1/m²), so the residual can be judged against the terms.
+    """
+    c1h, c2h, c3h, w1, w2 = sm.symbols("c1h c2h c3h w1 w2")
+    wn = sm.Symbol("omega_n", positive=True)
+    p, q, r, s = sm.symbols("p q r s", real=True)
+    vals = {c1h: params["c_1"] / params["m_1"], c2h: params["c_2"] / params["m_2"],
+            c3h: params["c_1"] / params["m_2"], w1: params["k_1"] / params["m_1"],
+            w2: params["k_1"] / params["m_2"], wn: math.sqrt(params["k_2"] / params["m_2"])}
+    amp = {p: TAB3["p"], q: TAB3["q"], r: TAB3["r"], s: TAB3["s"]}
+    rows = []
+    for label, eta in printed_eta().items():
+        terms = [float(t.subs(amp)) for t in sm.Add.make_args(sm.expand(eta.subs(vals)))]
+        rows.append({"equation": label, "eta at Tab. 3": sum(terms),
+                     "largest single term": max(abs(v) for v in terms)})
+    return pd.DataFrame(rows).set_index("equation")
+
+
 # --------------------------------------------------------------------------------------------
 # frequency-response curves from the first-order slow flow
 def frc_params(params, Y: float) -> dict:
@@ -423,7 +472,8 @@ def frequency_response_curve(params, Y: float, n: int = 400) -> pd.DataFrame:
     left, right = rows
     df = pd.concat([left, right.iloc[::-1]], ignore_index=True)
     sig, aa = df["sigma"].to_numpy(), df["a"].to_numpy()
-    # Jacobian of the slow flow in polar form: det = μ² + (σ − κa²)(σ − 3κa²)
+    # slow-flow Jacobian: trace −2μ, det = μ² + (σ − κa²)(σ − 3κa²) (derived and asserted in
+    # multiple_scales()["jacobian"])
     det = mu**2 + (sig - kap * aa**2) * (sig - 3 * kap * aa**2)
     df["stable"] = det > 0
     df["Omega"] = wn + sig
@@ -462,18 +512,22 @@ def jump_points(params, Y: float) -> pd.DataFrame:
 
 def harmonic_sweep(model: NonlinearModel, Y: float, omegas, settle_periods: int = 20,
                    measure_periods: int = 5, rtol: float = 1e-7,
-                   method: str = "DOP853") -> pd.DataFrame:
+                   method: str = "DOP853", x0=None) -> pd.DataFrame:
     """Stepped-sine sweep of the full 2-DoF model with y = Y sin Ωt (m, rad/s).
 
-    ``omegas`` is visited in the given order (ascending = sweep up); each step starts from
-    the previous final state, integrates ``settle_periods`` periods, then measures the
+    ``omegas`` is visited in the given order (ascending = sweep up); the first step starts
+    from ``x0`` (state [x1, x2, ẋ1, ẋ2]; default rest), each further step from the previous
+    final state, integrates ``settle_periods`` periods, then measures the
     half peak-to-peak of x1 and x2 over ``measure_periods`` periods.  Uses ``model.rhs``
     with solve_ivp (``method``; use "LSODA" for the stiff printed set, c1 = 37.5 kN s/m).
-    Returns ``Omega, x1_amp, x2_amp`` (m).
+    Returns ``Omega, x1_amp, x2_amp`` (m) and ``x2_drift`` (m): the change of the x2
+    half peak-to-peak from the first to the last measured period.  A drift that is not small
+    against ``x2_amp`` means the step had not settled (slow transient, e.g. next to a fold,
+    where the slow flow's decay rate goes to zero): that amplitude is not a steady state.
     """
     from scipy.integrate import solve_ivp
 
-    x = np.zeros(4)
+    x = np.zeros(4) if x0 is None else np.asarray(x0, float).copy()
     out = []
     for Om in omegas:
         Tp = 2 * math.pi / Om
@@ -489,8 +543,70 @@ def harmonic_sweep(model: NonlinearModel, Y: float, omegas, settle_periods: int 
                         t_eval=te)
         x = sol.y[:, -1]
         amp = (sol.y[:2].max(axis=1) - sol.y[:2].min(axis=1)) / 2
-        out.append({"Omega": float(Om), "x1_amp": amp[0], "x2_amp": amp[1]})
-    return pd.DataFrame(out)
+        first, last = sol.y[1, :41], sol.y[1, -41:]        # first and last measured period
+        drift = (last.max() - last.min()) / 2 - (first.max() - first.min()) / 2
+        out.append({"Omega": float(Om), "x1_amp": amp[0], "x2_amp": amp[1],
+                    "x2_drift": float(drift)})
+    df = pd.DataFrame(out)
+    df.attrs["final_state"] = tuple(float(v) for v in x)      # a tuple: safe in pd.concat
+    return df
+
+
+def up_down_sweep(model: NonlinearModel, Y: float, omegas, **kw) -> tuple:
+    """:func:`harmonic_sweep` upward over ``omegas`` (ascending) from rest, then downward,
+    continuing from the upward sweep's final state; returns ``(up, down)``, each in its
+    visiting order (so ``down`` starts, settled, at the highest frequency)."""
+    omegas = np.sort(np.asarray(omegas, float))
+    up = harmonic_sweep(model, Y, omegas, **kw)
+    return up, harmonic_sweep(model, Y, omegas[::-1], x0=up.attrs["final_state"], **kw)
+
+
+def settled(sweep: pd.DataFrame, rel: float = 0.01) -> pd.Series:
+    """True where a sweep step had settled: |x2_drift| <= ``rel`` × x2_amp."""
+    return sweep["x2_drift"].abs() <= rel * sweep["x2_amp"]
+
+
+def hysteresis_summary(up: pd.DataFrame, down: pd.DataFrame, mms_peak: float,
+                       gap_tol: float = 1e-3) -> dict:
+    """Largest amplitudes of an up/down sweep pair, the MMS peak (m, all reported in mm), the
+    largest up/down difference at equal Ω, the number of unsettled steps, and whether the
+    difference exceeds ``gap_tol`` (m) — the hysteresis a fold produces."""
+    gap = np.abs(up["x2_amp"].to_numpy() - down["x2_amp"].to_numpy()[::-1]).max()
+    return {"max up [mm]": 1e3 * up["x2_amp"].max(), "max down [mm]": 1e3 * down["x2_amp"].max(),
+            "MMS peak [mm]": 1e3 * mms_peak, "largest up/down gap [mm]": 1e3 * gap,
+            "unsettled steps": int((~settled(up)).sum() + (~settled(down)).sum()),
+            "hysteresis": bool(gap > gap_tol)}
+
+
+def mms_amplitude(curve: pd.DataFrame, Omega: float, near: float) -> float:
+    """Amplitude (m) of the stable branch of a :func:`frequency_response_curve` at ``Omega``
+    (rad/s) closest to ``near`` (m): linear interpolation along each stable segment."""
+    st = curve["stable"].to_numpy()
+    cuts = np.nonzero(np.diff(st.astype(int)))[0] + 1
+    best = np.nan
+    for seg in np.split(np.arange(len(curve)), cuts):
+        if not st[seg[0]]:
+            continue
+        Om, a = curve["Omega"].to_numpy()[seg], curve["a"].to_numpy()[seg]
+        order = np.argsort(Om)
+        if Om.min() <= Omega <= Om.max():
+            val = float(np.interp(Omega, Om[order], a[order]))
+            if np.isnan(best) or abs(val - near) < abs(best - near):
+                best = val
+    return best
+
+
+def jump_bracket(sweep: pd.DataFrame, rel: float = 0.01) -> dict:
+    """The two consecutive *settled* steps of a sweep with the largest amplitude change.
+
+    Steps that had not settled (see :func:`settled`) are skipped: next to a fold the
+    transient decays arbitrarily slowly, so such a step shows a value between the branches.
+    Returns ``Omega_from, Omega_to`` (rad/s) and ``amp_from, amp_to`` (m).
+    """
+    ok = sweep[settled(sweep, rel)].reset_index(drop=True)
+    i = int(np.argmax(np.abs(np.diff(ok["x2_amp"].to_numpy())))) + 1
+    return {"Omega_from": ok["Omega"][i - 1], "Omega_to": ok["Omega"][i],
+            "amp_from": ok["x2_amp"][i - 1], "amp_to": ok["x2_amp"][i]}
 
 
 # --------------------------------------------------------------------------------------------
@@ -551,7 +667,10 @@ def plot_frc(ax, df: pd.DataFrame, column: str = "a", scale: float = 1e3, label=
 
 
 def sweep_figure(curves: dict, sweeps: dict, title: str, column: str = "a"):
-    """FRC(s) with up/down stepped-sine sweep points; ``sweeps = {label: (up, down)}``."""
+    """FRC(s) with up/down stepped-sine sweep points; ``sweeps = {label: (up, down)}``.
+
+    Steps flagged by :func:`settled` as not settled are marked with a black x.
+    """
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(6.4, 3.6), dpi=80)
@@ -562,6 +681,11 @@ def sweep_figure(curves: dict, sweeps: dict, title: str, column: str = "a"):
                 label=f"sweep up {label}")
         ax.plot(down["Omega"], down["x2_amp"] * 1e3, "v", ms=5, mfc="none",
                 label=f"sweep down {label}")
+        if "x2_drift" in up:
+            bad = pd.concat([up[~settled(up)], down[~settled(down)]])
+            if len(bad):
+                ax.plot(bad["Omega"], bad["x2_amp"] * 1e3, "kx", ms=6,
+                        label=f"not settled {label}".strip())
     ax.axvspan(*WINDOW, color="0.9", zorder=0)
     ax.set_xlabel("Ω [rad/s]  (σ = Ω − ωn)")
     ax.set_ylabel("wheel amplitude [mm]")
@@ -570,3 +694,142 @@ def sweep_figure(curves: dict, sweeps: dict, title: str, column: str = "a"):
     ax.legend(fontsize=7)
     fig.tight_layout()
     return fig, ax
+
+
+def fold_steps(curve: pd.DataFrame, sweeps: dict, Omega_min: float) -> pd.DataFrame:
+    """Step-by-step table of up/down sweeps against the MMS curve for Ω >= ``Omega_min``.
+
+    ``sweeps = {label: (up, down)}`` from :func:`up_down_sweep`.  First label: the settled up
+    and down amplitudes (mm; NaN where :func:`settled` is False) and the stable MMS branch
+    nearest to each sweep value (:func:`mms_amplitude`); further labels (for comparison): their
+    raw up and down amplitudes, settled or not.
+    """
+    rows = None
+    for k, (label, (up, down)) in enumerate(sweeps.items()):
+        down = down.iloc[::-1].reset_index(drop=True)          # ascending Ω, like ``up``
+        keep = (up["Omega"] >= Omega_min).to_numpy()
+        if rows is None:
+            rows = pd.DataFrame({"Ω [rad/s]": up["Omega"][keep].to_numpy()})
+        sfx = "" if k == 0 else f", {label}"
+        for d, swp in (("up", up), ("down", down)):
+            amp = (swp["x2_amp"].where(settled(swp)) if k == 0 else swp["x2_amp"])[keep]
+            amp = amp.to_numpy()
+            rows[f"{d}{sfx} [mm]"] = 1e3 * amp
+            if k == 0:
+                rows[f"MMS for {d} [mm]"] = [1e3 * mms_amplitude(curve, o, a) for o, a in
+                                             zip(swp["Omega"][keep], swp["x2_amp"][keep])]
+    return rows.set_index("Ω [rad/s]")
+
+
+def ranking(table: pd.DataFrame, model: str, column: str) -> str:
+    """Humps of ``table.loc[model]`` ordered by ``column``, smallest first: "a < b < c"."""
+    return " < ".join(table.loc[model, column].sort_values().index)
+
+
+def humps_figure():
+    """Eqs (16)-(18) printed vs corrected (left) and the three Tab. 2 humps used (right)."""
+    import matplotlib.pyplot as plt
+
+    H, L = HUMPS["trapezoidal hump"]
+    l1 = H / 0.5
+    xs = np.linspace(0, L, 501)
+    fig, axes = plt.subplots(1, 2, figsize=(9, 2.8), dpi=80)
+    axes[0].plot(xs, trapezoid_printed(xs, H, L, l1, L - 2 * l1), label="Eqs (16)-(18) as printed")
+    axes[0].plot(xs, trapezoid_corrected(xs, H, L), label="corrected: 0.5 (L − x)")
+    axes[0].set_title("trapezoidal hump, Eqs (16)-(18)", fontsize=10)
+    axes[0].set_xlabel("x [m]")
+    axes[0].set_ylabel("Y [m]")
+    xx = np.linspace(-0.2, 2.7, 800)
+    for name in HUMPS:
+        axes[1].plot(xx, hump_profile(name).height(xx) * 100, label=name)
+    axes[1].set_title("the three humps of Tab. 2 used below", fontsize=10)
+    axes[1].set_xlabel("x [m]")
+    axes[1].set_ylabel("height [cm]")
+    for ax in axes:
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return fig, axes
+
+
+def frc_figure(frc: dict, sets, curve_demo: pd.DataFrame, jumps_demo: pd.DataFrame):
+    """cf. Figs 4-6: MMS curves for each parameter set (three humps each; ``frc[(set, hump)]``)
+    and, last panel, the illustration set with its unstable branch and jump arrows."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(sets) + 1, figsize=(12, 3.3), dpi=80)
+    for ax, s in zip(axes[:-1], sets):
+        for h in HUMPS:
+            plot_frc(ax, frc[(s, h)], label=h)
+        mu_wn = frc_params(sets[s], 1.0)["mu"] / frc_params(sets[s], 1.0)["wn"]
+        note = f"\nMMS outside its validity: μ/ωn = {mu_wn:.1f}" if mu_wn > 1 else ""
+        ax.set_title(f"{s} set, Y = H/2 (three curves coincide){note}", fontsize=9)
+        ax.set_xlim(20, 100)
+    ax = axes[-1]
+    plot_frc(ax, curve_demo, label="illustration set")
+    for _, j in jumps_demo.iterrows():
+        ax.annotate("", xy=(j["Omega_jump"], 1e3 * j["a_after"]),
+                    xytext=(j["Omega_jump"], 1e3 * j["a_before"]),
+                    arrowprops=dict(arrowstyle="->", color="k"))
+    ax.set_xlim(50, 64)
+    ax.set_title("illustration set (not the paper's): fold and jumps", fontsize=9)
+    for ax in axes:
+        ax.axvspan(*WINDOW, color="0.9", zorder=0)
+        ax.set_xlabel("Ω [rad/s]")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    axes[0].set_ylabel("wheel amplitude a [mm]")
+    fig.suptitle("cf. Figs 4-6 of the paper (which plots against the detuning σ = Ω − ωn, "
+                 "ωn = 57.7 rad/s); grey: the paper's window", fontsize=10)
+    fig.tight_layout()
+    return fig, axes
+
+
+def crossing_figure(runs: dict, models, speed_kmh: float = SPEED_KMH):
+    """Body displacement (cm) and acceleration (m/s²) for each hump (columns) and model
+    (lines); ``runs[(model, hump)]`` are :func:`crossing` frames."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 3, figsize=(12, 5), dpi=80, sharex=True)
+    for j, h in enumerate(HUMPS):
+        for label in models:
+            r = runs[(label, h)]
+            axes[0, j].plot(r.index, r["x1"] * 100, lw=1, label=label)
+            axes[1, j].plot(r.index, r["x1_ddot"], lw=1, label=label)
+        axes[0, j].plot(r.index, r["y"] * 100, "k:", lw=1, label="road y")
+        axes[0, j].set_title(h, fontsize=10)
+        axes[1, j].set_xlabel("t [s]")
+    axes[0, 0].set_ylabel("body x1 [cm]")
+    axes[1, 0].set_ylabel("body ẍ1 [m/s²]")
+    axes[0, 0].legend(fontsize=7)
+    for ax in axes.flat:
+        ax.grid(alpha=0.3)
+    fig.suptitle(f"one crossing of each hump at {speed_kmh:g} km/h (beyond the paper)",
+                 fontsize=10)
+    fig.tight_layout()
+    return fig, axes
+
+
+def frc_summary(sets: dict, Y_by_hump: dict) -> tuple:
+    """MMS curves and their key numbers for each parameter set and hump.
+
+    ``sets = {name: params}``, ``Y_by_hump = {hump: Y (m)}``.  Returns ``(curves, table)``:
+    ``curves[(set, hump)]`` from :func:`frequency_response_curve`, and a table indexed by
+    (set, hump) with Y, μ/ωn, the peak wheel amplitude (mm) and its Ω, the body amplitude at
+    the peak (mm), the backbone shift κ a_max² (rad/s), μ (1/s), the number of unstable
+    points on the curve and the number of jumps (:func:`jump_points`).
+    """
+    curves, rows = {}, []
+    for s, p in sets.items():
+        for h, Y in Y_by_hump.items():
+            df = curves[(s, h)] = frequency_response_curve(p, Y)
+            f = frc_params(p, Y)
+            i = df["a"].idxmax()
+            rows.append({"set": s, "hump": h, "Y [m]": Y, "μ/ωn": f["mu"] / f["wn"],
+                         "peak wheel amp [mm]": 1e3 * df.loc[i, "a"],
+                         "Ω at peak [rad/s]": df.loc[i, "Omega"],
+                         "body amp at peak [mm]": 1e3 * df.loc[i, "body"],
+                         "κ a_max² [rad/s]": f["kappa"] * df.loc[i, "a"] ** 2,
+                         "μ [1/s]": f["mu"], "unstable points": int((~df["stable"]).sum()),
+                         "jumps": len(jump_points(p, Y))})
+    return curves, pd.DataFrame(rows).set_index(["set", "hump"])
