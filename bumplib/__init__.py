@@ -13,6 +13,8 @@ from .numeric import LinearModel, NonlinearModel, ParameterError
 from .params import Params, load_params
 from .roads import kmh
 from .simulate import WheelLiftWarning, simulate
+from . import sweeps
+from .sweeps import sweep  # the function; the batch machinery is bumplib.sweeps
 
 __version__ = "0.1.0"
 
@@ -28,4 +30,4 @@ def __getattr__(name):
 
 __all__ = ["LagrangianSystem", "Ledger", "LinearModel", "NonlinearModel", "ParameterError",
            "Params", "WheelLiftWarning", "kmh", "lagrange", "ledger", "load_params", "models",
-           "numeric", "params", "roads", "simulate", *_LAZY]
+           "numeric", "params", "roads", "simulate", "sweep", "sweeps", *_LAZY]

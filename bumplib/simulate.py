@@ -9,6 +9,12 @@ so a road that is linear between knots is integrated exactly by the first-order-
 matrix exponential, and x stays continuous across a step of r: the velocity jump
 ``Δq̇ = M⁻¹ B_rdot Δr`` (the damper impulse) comes out of the output equation exactly,
 with no spike.  Knots between grid points are handled by exact sub-steps.
+
+Speed (issue 5; ``benchmarks/simulate.py`` measures it): :func:`simulate` evaluates the same
+recursion L steps per matrix product (``scan_outputs``; see the "Fast path" section below),
+computes only the columns asked for, and folds the sub-steps into sparse exact corrections
+(``GridRoad.events``).  :func:`simulate_reference` keeps the plain one-step-at-a-time loop
+(``forcing_terms`` + ``recursion_reference`` + ``_assemble``) that tests compare with.
 """
 from __future__ import annotations
 
@@ -82,11 +88,29 @@ def _as_knots(model, road) -> pd.DataFrame:
         raise ValueError("road input contains NaN or inf")
     if np.any(np.diff(t) < 0):
         raise ValueError("road input times must be non-decreasing (a repeated time is a step)")
-    _, counts = np.unique(t, return_counts=True)
-    if counts.max() > 2:
+    same = t[1:] == t[:-1]
+    if np.any(same[1:] & same[:-1]):
         raise ValueError("a time appears more than twice in the road input; a step is "
                          "written as exactly two rows (value before, value after)")
+    if list(road.columns) == list(model.inputs):
+        return road
     return road[model.inputs]
+
+
+def snap_to_grid(t, dt):
+    """Knot times within min(1e-9 s, 1e-6 dt) of a grid time k dt are put exactly on it.
+
+    (``wheel_inputs`` does the same.)  Without it a step at 0.0031 s with dt = 1e-4 s
+    (grid time 31 * 1e-4 = 0.0031000000000000003 s) would fall a rounding error before
+    the grid time and be smeared over the previous step instead of acting as an impulse.
+    """
+    k = np.rint(t / dt)
+    on = np.abs(t - k * dt) <= min(1e-9, 1e-6 * dt)
+    if not on.any():
+        return t
+    t = t.copy()
+    t[on] = k[on] * dt
+    return t
 
 
 class Knots:
@@ -129,6 +153,7 @@ class Knots:
         i0 = np.searchsorted(self.t, tq, side="left") - 1
         val, slope = self._interp(tq, i0)
         val[tq <= self.t[0]] = self.v[0]
+        slope[tq <= self.t[0]] = 0.0      # nothing before the first knot: flat
         return val, slope
 
 
@@ -158,15 +183,6 @@ def forcing_terms(disc: Discretisation, knots: Knots, n_steps: int) -> np.ndarra
     return u
 
 
-def recursion(Phi, u, x0):
-    """Reference loop ``x_{k+1} = Φ x_k + u_k`` (all states; shape (N+1, 2n))."""
-    x = np.empty((u.shape[0] + 1, Phi.shape[0]))
-    x[0] = x0
-    for k in range(u.shape[0]):
-        x[k + 1] = Phi @ x[k] + u[k]
-    return x
-
-
 def _grid(t_end, dt):
     if not (dt > 0 and math.isfinite(dt)):
         raise ValueError(f"dt must be a positive time step in s, got {dt!r}")
@@ -194,7 +210,8 @@ def simulate(model, road, t_end: float, dt: float = 1e-3, x0=None, outputs=None,
         Initial ``[q, q̇]``; default the static equilibrium (zeros).
     outputs : list of str, optional
         Columns to keep (default: every coordinate, its rate and acceleration, the inputs
-        and all named outputs).
+        and all named outputs).  Only these (plus the tyre forces, for the lift check) are
+        computed, so naming the few you need is also faster.
 
     Returns
     -------
@@ -205,21 +222,77 @@ def simulate(model, road, t_end: float, dt: float = 1e-3, x0=None, outputs=None,
     """
     n_steps = _grid(t_end, dt)
     knots_df = _as_knots(model, road)
-    knots = Knots(knots_df.index.to_numpy(float), knots_df.to_numpy(float))
+    knots = Knots(snap_to_grid(knots_df.index.to_numpy(float), dt), knots_df.to_numpy(float))
     if isinstance(model, NonlinearModel):
         return _simulate_nonlinear(model, knots, n_steps, dt, x0, **nonlinear_options)
     if nonlinear_options:
         raise TypeError(f"unexpected options for a linear model: {sorted(nonlinear_options)}")
     disc = _discretisation(model, dt)
     n = len(model.coordinates)
-    xs0 = np.zeros(2 * n) if x0 is None else np.asarray(x0, float).reshape(2 * n)
+    xs0 = np.zeros(2 * n) if x0 is None else np.asarray(x0, float).reshape(2 * n).copy()
+    tk = np.arange(n_steps + 1) * dt
+    with blas_threads(1):      # small products: OpenBLAS threads only add overhead
+        return _fast_result(model, disc, knots, n_steps, tk, xs0, outputs, check_tyres)
+
+
+def simulate_reference(model: LinearModel, road, t_end: float, dt: float = 1e-3, x0=None,
+                       outputs=None, check_tyres: bool = True) -> pd.DataFrame:
+    """:func:`simulate` for a linear model by the plain reference loop (one step at a time).
+
+    Slow (about 1 µs of Python per step) but transparent; tests compare every fast path
+    with it.
+    """
+    n_steps = _grid(t_end, dt)
+    knots_df = _as_knots(model, road)
+    knots = Knots(snap_to_grid(knots_df.index.to_numpy(float), dt), knots_df.to_numpy(float))
+    disc = _discretisation(model, dt)
+    n = len(model.coordinates)
+    xs0 = np.zeros(2 * n) if x0 is None else np.asarray(x0, float).reshape(2 * n).copy()
     tk = np.arange(n_steps + 1) * dt
     r0, _ = knots.right(tk[:1])
-    xs0 = xs0.copy()
-    xs0[n:] -= disc.E @ r0[0]  # state uses v = q̇ − E r
+    xs0[n:] -= disc.E @ r0[0]
     u = forcing_terms(disc, knots, n_steps)
-    X = recursion(disc.Phi, u, xs0)
+    X = recursion_reference(disc.Phi, u, xs0)
     return _assemble(model, disc, knots, tk, X, outputs, check_tyres)
+
+
+def _fast_result(model, disc, knots, n_steps, tk, xs0, outputs, check_tyres):
+    """Blocked evaluation of the requested columns only (see `scan_outputs`)."""
+    allowed = column_names(model)
+    cols = allowed if outputs is None else list(outputs)
+    known = set(allowed)
+    unknown = [c for c in cols if c not in known]
+    if unknown:
+        raise KeyError(f"unknown output(s) {unknown}; available: {allowed}")
+    tyres = {}
+    if check_tyres and model.gravity is not None:
+        tyres = {w: o for w, o in model.tyre_forces.items()}
+    need = cols + [o for o in tyres.values() if o not in cols]
+    road = grid_road(knots, n_steps, disc.dt)
+    n = len(model.coordinates)
+    xs0[n:] -= disc.E @ road.s[0, 0]       # the state uses v = q̇ − E r (r just after t_0)
+    z0 = xs0 - disc.G2 @ road.s[0, 0]
+    ns = disc.Phi.shape[0]
+    if len(need) <= ns:
+        Y = scan_outputs(_plan(model, disc.dt, need), road, z0[None])[0]
+    else:   # many columns: the states, then every column in one product
+        X = scan_outputs(_plan(model, disc.dt, None), road, z0[None])[0]
+        Cy, Dy, Dd = output_rows(model, need, disc.E)
+        Y = X @ Cy.T + road.s[0] @ Dy.T + road.rdot()[0] @ Dd.T
+    for wheel, oname in tyres.items():
+        _check_tyre(model, wheel, oname, Y[:, need.index(oname)], tk)
+    return pd.DataFrame(Y[:, :len(cols)], index=pd.Index(tk, name="t"), columns=cols)
+
+
+def _check_tyre(model, wheel, oname, force, tk, stacklevel=4):
+    total = model.outputs[oname].static + force
+    if total.min() < 0:
+        i = int(np.argmax(total < 0))
+        warnings.warn(
+            f"{model.name}: tyre force at {wheel} becomes tensile at t = {tk[i]:.3f} s "
+            f"(minimum total {total.min():.0f} N, static {model.outputs[oname].static:.0f}"
+            " N): the wheel leaves the road and the linear result is not physical "
+            "there", WheelLiftWarning, stacklevel=stacklevel)
 
 
 _DISC_CACHE: dict = {}
@@ -276,6 +349,788 @@ def _assemble(model, disc, knots, tk, X, outputs, check_tyres):
             raise KeyError(f"unknown output(s) {unknown}; available: {list(cols)}")
         cols = {c: cols[c] for c in outputs}
     return pd.DataFrame(cols, index=pd.Index(tk, name="t"))
+
+
+# --------------------------------------------------------------------------------------------
+# Fast path: the same exact first-order-hold recursion, evaluated L steps at a time.
+#
+# With s_k the road just after t_k (right limit), a road linear over [t_k, t_k+1] gives
+# u_k = G1 s_k + G2 (s_k+1 − s_k).  The shifted state z_k = x_k − G2 s_k then obeys a
+# recursion with ONE road sample per step,
+#
+#     z_k+1 = Φ z_k + Ĝ s_k + δ_k,     Ĝ = Φ G2 + G1 − G2,
+#
+# where δ_k is non-zero only in the few intervals holding a knot strictly inside them or a
+# step at their end (exact corrections from the kinks and jumps, see `event_forcing`).
+# Every column (coordinates, rates, accelerations, inputs, named outputs) is
+# y_k = C_y x_k + D_y s_k + D_ẏ ṙ_k.  Over a block of L steps, y is one matrix product of
+# the block's L road samples with a fixed block-Toeplitz matrix (the impulse response
+# C_y Φ^j Ĝ), plus the free response C_y Φ^j z_bL of the carried state; the carries obey
+# z_(b+1)L = Φ^L z_bL + w_b, a scan of N/L steps (itself blocked when long).  Python then
+# runs O(N/L) small steps instead of O(N), and a batch of roads or models shares every
+# matrix product.
+
+def recursion_reference(Phi, u, x0):
+    """Reference loop ``x_{k+1} = Φ x_k + u_k`` (all states; shape (N+1, 2n))."""
+    x = np.empty((u.shape[0] + 1, Phi.shape[0]))
+    x[0] = x0
+    for k in range(u.shape[0]):
+        x[k + 1] = Phi @ x[k] + u[k]
+    return x
+
+
+def _powers(F, count):
+    """``F^0 … F^(count−1)`` stacked on axis −3: F (…, n, n) -> (…, count, n, n)."""
+    n = F.shape[-1]
+    out = np.empty(F.shape[:-2] + (count, n, n))
+    out[..., 0, :, :] = np.eye(n)
+    for j in range(1, count):
+        out[..., j, :, :] = out[..., j - 1, :, :] @ F
+    return out
+
+
+_SCAN_CACHE: dict = {}
+
+
+def _scan_matrices(F, L):
+    """Block matrices of ``linear_scan`` for F (cached while F is alive and unchanged)."""
+    key = (id(F), F.shape, L)
+    hit = _SCAN_CACHE.get(key)
+    if hit is not None and hit[0] is F and np.array_equal(hit[1], F):
+        return hit[2]
+    n = F.shape[-1]
+    Fp = _powers(F, L + 1)                                   # (…, L+1, n, n): F^0..F^L
+    FpT = np.swapaxes(Fp, -1, -2)
+    # carry inputs: c_{b+1} = F^L c_b + Σ_i F^(L−1−i) w_{bL+i}
+    Wc = FpT[..., L - 1::-1, :, :].reshape(FpT.shape[:-3] + (L * n, n))
+    # inside a block: x_{bL+j} = F^j c_b + Σ_{i<j} F^(j−1−i) w_{bL+i},  j = 1..L
+    T = np.zeros(FpT.shape[:-3] + (L, n, L, n))
+    for j in range(1, L + 1):
+        for i in range(j):
+            T[..., i, :, j - 1, :] = FpT[..., j - 1 - i, :, :]
+    T = T.reshape(T.shape[:-4] + (L * n, L * n))
+    P = np.moveaxis(FpT[..., 1:, :, :], -3, -2).reshape(FpT.shape[:-3] + (n, L * n))
+    out = (np.ascontiguousarray(Fp[..., L, :, :]), Wc, T, P)
+    if len(_SCAN_CACHE) > 32:
+        _SCAN_CACHE.clear()
+    _SCAN_CACHE[key] = (F, F.copy(), out)
+    return out
+
+
+def linear_scan(F, w, x0, block: int = 16, loop_below: int = 48):
+    """All states of ``x_{k+1} = F x_k + w_k`` for a batch, blocked (exact up to rounding).
+
+    Parameters
+    ----------
+    F : array (n, n), or (B, n, n) for one transition matrix per batch member
+    w : array (B, K, n) inputs;  x0 : array (B, n)
+
+    Returns array (B, K+1, n).  Short scans run a plain loop over k (one matrix product
+    per step for the whole batch); long ones do ``block`` steps per matrix product with the
+    powers of F and recurse on the block carries.
+    """
+    B, K, n = w.shape
+    shared = F.ndim == 2
+    if K <= loop_below:
+        x = np.empty((B, K + 1, n))
+        x[:, 0] = x0
+        Ft = np.swapaxes(F, -1, -2)
+        for k in range(K):
+            if shared:
+                x[:, k + 1] = x[:, k] @ Ft + w[:, k]
+            else:
+                x[:, k + 1] = (x[:, k, None, :] @ Ft)[:, 0] + w[:, k]
+        return x
+    L = block
+    nb = -(-K // L)
+    wp = np.zeros((B, nb * L, n))
+    wp[:, :K] = w
+    FL, Wc, T, P = _scan_matrices(F, L)
+    wb = wp.reshape(B, nb, L * n)
+    c = linear_scan(FL, wb @ Wc, x0, block, loop_below)       # (B, nb+1, n)
+    xs = wb @ T + c[:, :nb] @ P
+    out = np.empty((B, K + 1, n))
+    out[:, 0] = x0
+    out[:, 1:] = xs.reshape(B, nb * L, n)[:, :K]
+    return out
+
+
+def recursion(Phi, u, x0):
+    """``x_{k+1} = Φ x_k + u_k`` for k = 0..N−1 (all states; shape (N+1, 2n)), blocked.
+
+    Same result as :func:`recursion_reference` (the plain loop) up to rounding.
+    """
+    u = np.asarray(u, float)
+    return linear_scan(np.asarray(Phi, float), u[None], np.asarray(x0, float)[None])[0]
+
+
+# -- columns as rows on (x, s, ṙ) -------------------------------------------------------------
+def column_names(model) -> list:
+    """Every column :func:`simulate` can return, in its default order."""
+    cols = []
+    for name in model.coordinates:
+        cols += [name, name + "_dot", name + "_ddot"]
+    return cols + list(model.inputs) + list(model.outputs)
+
+
+def output_rows(model, columns, E=None):
+    """``C_y (p, 2n), D_y (p, m), D_ẏ (p, m)`` with ``y = C_y x + D_y r + D_ẏ ṙ`` per column.
+
+    ``x = [q, q̇ − E r]`` is the simulator's state (module doc); unknown names raise KeyError.
+    """
+    n, m = len(model.coordinates), len(model.inputs)
+    if E is None:
+        E = sla.cho_solve(model._chol, model.B_rdot)
+    Minv = lambda Y: sla.cho_solve(model._chol, Y)  # noqa: E731
+    In, Im = np.eye(n), np.eye(m)
+    Zn, Znm = np.zeros((n, n)), np.zeros((n, m))
+    groups = {  # group -> (rows on x, rows on r, rows on ṙ)
+        "q": (np.hstack([In, Zn]), Znm, Znm),
+        "q_dot": (np.hstack([Zn, In]), E, Znm),
+        "q_ddot": (np.hstack([-Minv(model.K), -Minv(model.C)]),
+                   Minv(model.B_r - model.C @ E), Minv(model.B_rdot)),
+        "r": (np.zeros((m, 2 * n)), Im, np.zeros((m, m))),
+        "r_dot": (np.zeros((m, 2 * n)), np.zeros((m, m)), Im),
+    }
+    p = len(columns)
+    Cy, Dy, Dd = np.zeros((p, 2 * n)), np.zeros((p, m)), np.zeros((p, m))
+    suffix = {"": "q", "_dot": "q_dot", "_ddot": "q_ddot"}
+    for c, col in enumerate(columns):
+        rows = None
+        for sfx, g in sorted(suffix.items(), key=lambda kv: -len(kv[0])):
+            base = col[:len(col) - len(sfx)] if sfx else col
+            if (not sfx or col.endswith(sfx)) and base in model.coordinates:
+                i = model.coordinates.index(base)
+                rows = tuple(a[i] for a in groups[g])
+                break
+        if rows is None and col in model.inputs:
+            j = model.inputs.index(col)
+            rows = tuple(a[j] for a in groups["r"])
+        if rows is None and col in model.outputs:
+            out = model.outputs[col]
+            rows = tuple(sum(groups[g][k].T @ row for g, row in out.rows.items())
+                         for k in range(3))
+        if rows is None:
+            raise KeyError(f"unknown output {col!r}; available: {column_names(model)}")
+        Cy[c], Dy[c], Dd[c] = rows
+    return Cy, Dy, Dd
+
+
+# -- roads on the grid ------------------------------------------------------------------------
+class GridRoad:
+    """Piecewise-linear road(s) on the time grid: samples plus sparse kink/jump events.
+
+    Attributes
+    ----------
+    s : array (B, N+1, m)  road just after each grid time t_k = k dt (m)
+    rdot_end : array (B, m)  road slope just before t_N (m/s)
+    events : dict of arrays, one entry per event: ``road`` (batch index), ``k`` (the grid
+        interval [t_k, t_k+1] holding it), ``input`` (column), ``h`` = t_k+1 − τ (s, in
+        [0, dt): time from the event to the end of its interval), ``dslope`` (m/s, slope
+        after − before) and ``djump`` (m, value after − before).  A step at a grid time
+        t_k+1 is an event of interval k with h = 0; kinks on the grid need no event.
+    """
+
+    def __init__(self, s, dt, rdot_end=None, events=None, windows=None):
+        self.s = np.asarray(s, float)
+        if self.s.ndim == 2:
+            self.s = self.s[None]
+        B, N1, m = self.s.shape
+        self.dt = float(dt)
+        self.rdot_end = np.zeros((B, m)) if rdot_end is None else \
+            np.asarray(rdot_end, float).reshape(B, m)
+        keys = ("road", "k", "input", "h", "dslope", "djump")
+        ev = events or {}
+        self.events = {key: np.asarray(ev.get(key, ()), int if key in keys[:3] else float)
+                       for key in keys}
+        self.windows = windows      # optional (road, input, k_lo, k_hi): s is 0 outside
+
+    def active_blocks(self, L, nb):
+        """(B, m, nb) bool: blocks of L samples where an input may be non-zero, or None."""
+        if self.windows is None:
+            return None
+        r, j, lo, hi = (np.asarray(a, int) for a in self.windows)
+        B, _, m = self.s.shape
+        mark = np.zeros((B, m, nb + 1), int)
+        ok = hi >= lo
+        np.add.at(mark, (r[ok], j[ok], lo[ok] // L), 1)
+        np.add.at(mark, (r[ok], j[ok], hi[ok] // L + 1), -1)
+        return np.cumsum(mark, axis=2)[:, :, :nb] > 0
+
+    @property
+    def n_steps(self):
+        return self.s.shape[1] - 1
+
+    def _interval_sums(self, road, k):
+        """Per queried interval (road, k): Σ −(dslope h + djump)/dt and Σ dslope, (Q, m)."""
+        ev, B, N1, m = self.events, *self.s.shape
+        Q = len(road)
+        cR, D = np.zeros((Q, m)), np.zeros((Q, m))
+        if ev["k"].size == 0 or Q == 0:
+            return cR, D
+        N = N1 - 1
+        ekey = ev["road"] * N + ev["k"]
+        uk, inv = np.unique(ekey, return_inverse=True)
+        cr_e = -(ev["dslope"] * ev["h"] + ev["djump"]) / self.dt
+        sum_cR, sum_D = np.zeros((uk.size, m)), np.zeros((uk.size, m))
+        np.add.at(sum_cR, (inv, ev["input"]), cr_e)
+        np.add.at(sum_D, (inv, ev["input"]), ev["dslope"])
+        qkey = np.asarray(road) * N + np.asarray(k)
+        pos = np.clip(np.searchsorted(uk, qkey), 0, uk.size - 1)
+        hit = (uk[pos] == qkey) & (np.asarray(k) >= 0) & (np.asarray(k) < N)
+        cR[hit], D[hit] = sum_cR[pos[hit]], sum_D[pos[hit]]
+        return cR, D
+
+    def step_rows(self):
+        """(road, k) of grid times 1..N−1 where some input steps (ṙ is the right slope)."""
+        ev, N = self.events, self.n_steps
+        at = (ev["h"] == 0) & (ev["djump"] != 0) & (ev["k"] + 1 < N)
+        key = np.unique(ev["road"][at] * (N + 1) + ev["k"][at] + 1)
+        return key // (N + 1), key % (N + 1)
+
+    def rdot_terms(self):
+        """ṙ at the grid as ½(s_k+1 − s_k−1)/dt plus sparse terms (road, k, input, value).
+
+        ṙ at a grid time is the mean of the slopes just before and after it (second order
+        for a sampled smooth road, the mean of both limits at a kink), the slope just after
+        at a step (any input), the slope after at t_0 and before at t_N (as in
+        ``_assemble``); the central difference uses s_−1 = s_0 and s_N+1 = s_N.
+        """
+        ev, dt = self.events, self.dt
+        B, N1, m = self.s.shape
+        N = N1 - 1
+        s = self.s
+        if ev["k"].size == 0 and N >= 1:     # no events: only the end rows differ
+            ar = np.arange(m)
+            v0 = 0.5 * (s[:, 1] - s[:, 0]) / dt
+            vN = self.rdot_end - 0.5 * (s[:, N] - s[:, N - 1]) / dt
+            return (np.repeat(np.arange(B), 2 * m), np.tile(np.r_[np.zeros(m, int),
+                                                                  np.full(m, N)], B),
+                    np.tile(np.r_[ar, ar], B), np.concatenate([v0, vN], axis=1).reshape(-1))
+        cr_e = -(ev["dslope"] * ev["h"] + ev["djump"]) / dt
+        # events of interval k: ½ cR into row k, ½ (cR + dslope) into row k + 1
+        rb = [ev["road"], ev["road"]]
+        rk = [ev["k"], ev["k"] + 1]
+        rj = [ev["input"], ev["input"]]
+        rv = [0.5 * cr_e, 0.5 * (cr_e + ev["dslope"])]
+        g = lambda b, k: (s[b, k + 1] - s[b, k]) / dt  # noqa: E731  (B', m)
+        allb = np.arange(B)
+        # row 0: the slope after t_0
+        cR0, _ = self._interval_sums(allb, np.zeros(B, int))
+        fixes = [(allb, np.zeros(B, int), 0.5 * g(allb, 0) + 0.5 * cR0)] if N else []
+        # row N: the slope before t_N
+        if N:
+            cRl, Dl = self._interval_sums(allb, np.full(B, N - 1))
+            fixes.append((allb, np.full(B, N), self.rdot_end -
+                          0.5 * (g(allb, N - 1) + cRl + Dl)))
+        sb, sk = self.step_rows()
+        if sb.size:
+            cRk, _ = self._interval_sums(sb, sk)
+            cRp, Dp = self._interval_sums(sb, sk - 1)
+            fixes.append((sb, sk, 0.5 * (g(sb, sk) + cRk) - 0.5 * (g(sb, sk - 1) + cRp + Dp)))
+        for b, k, val in fixes:
+            rb.append(np.repeat(b, m))
+            rk.append(np.repeat(k, m))
+            rj.append(np.tile(np.arange(m), len(b)))
+            rv.append(val.reshape(-1))
+        return tuple(np.concatenate(a) for a in (rb, rk, rj, rv))
+
+    def rdot(self):
+        """Road slope at every grid time (B, N+1, m), the convention of :meth:`rdot_terms`."""
+        s, dt = self.s, self.dt
+        rd = np.zeros_like(s)
+        if s.shape[1] > 2:
+            rd[:, 1:-1] = 0.5 * (s[:, 2:] - s[:, :-2]) / dt
+        if s.shape[1] > 1:
+            rd[:, 0] = 0.5 * (s[:, 1] - s[:, 0]) / dt
+            rd[:, -1] = 0.5 * (s[:, -1] - s[:, -2]) / dt
+        b, k, j, v = self.rdot_terms()
+        np.add.at(rd, (b, k, j), v)
+        return rd
+
+
+def _left_slope(kt, kv, tq):
+    """Slope just before the time tq (as ``Knots.left(tq)[1]``), shape (m,)."""
+    i = int(np.searchsorted(kt, tq, side="left")) - 1
+    if i < 0 or i + 1 >= kt.size:
+        return np.zeros(kv.shape[1])
+    span = kt[i + 1] - kt[i]
+    return (kv[i + 1] - kv[i]) / span if span > 0 else np.zeros(kv.shape[1])
+
+
+def _right_values(kt, kv, tq):
+    """Knot interpolation just after each tq (as ``Knots.right``), in few array passes."""
+    K = kt.size
+    if K == 1:
+        return np.repeat(kv, tq.size, axis=0)
+    if K == tq.size and kt[-1] == tq[-1] and np.array_equal(kt, tq):
+        return kv                        # the knots are the grid
+    if K >= tq.size and tq.size > 1:     # knots on every grid time (wheel_inputs does that)
+        dt = tq[1] - tq[0]
+        kk = np.rint(kt / dt)
+        last = np.r_[kt[1:] != kt[:-1], True]           # the right value of a step pair
+        on = (kk * dt == kt) & (kk >= 0) & (kk < tq.size) & last
+        if np.count_nonzero(on) == tq.size and np.array_equal(kk[on] * dt, tq):
+            return kv[on]
+    if np.all(kt[1:] > kt[:-1]):         # no steps: np.interp is the same (held outside)
+        return np.column_stack([np.interp(tq, kt, kv[:, j]) for j in range(kv.shape[1])])
+    i0 = np.clip(np.searchsorted(kt, tq, side="right") - 1, 0, K - 2)
+    span = np.diff(kt)
+    slope = np.zeros((K - 1, kv.shape[1]))
+    ok = span > 0
+    slope[ok] = np.diff(kv, axis=0)[ok] / span[ok, None]
+    val = kv[i0] + (np.clip(tq, kt[0], kt[-1]) - kt[i0])[:, None] * slope[i0]
+    val[tq >= kt[-1]] = kv[-1]
+    return val
+
+
+def grid_road(knots: "Knots", n_steps: int, dt: float) -> GridRoad:
+    """The knots' road as grid samples plus kink/jump events (exact, same road)."""
+    tk = np.arange(n_steps + 1) * dt
+    kt, kv = knots.t, knots.v
+    m = kv.shape[1]
+    s = _right_values(kt, kv, tk)
+    s_left = s
+    pair = np.flatnonzero(kt[1:] == kt[:-1])          # steps: rows pair, pair + 1
+    if pair.size:
+        s_left = s.copy()
+        g = np.searchsorted(tk, kt[pair])
+        on = g < tk.size
+        on[on] = tk[g[on]] == kt[pair[on]]
+        s_left[g[on]] = kv[pair[on]]
+    rdot_end = _left_slope(kt, kv, tk[-1])
+    ev = {k: [] for k in ("road", "k", "input", "h", "dslope", "djump")}
+
+    def add(k, j, h, dslope, djump):
+        ev["road"].append(np.zeros(len(k), int))
+        ev["k"].append(k)
+        ev["input"].append(j)
+        ev["h"].append(h)
+        ev["dslope"].append(dslope)
+        ev["djump"].append(djump)
+
+    # steps on grid times t_1..t_N: interval k−1, h = 0
+    kk = np.zeros(0, int)
+    if s_left is not s:
+        jump = s - s_left
+        kk, jj = np.nonzero(jump[1:])
+    if kk.size:
+        add(kk, jj, np.zeros(kk.size), np.zeros(kk.size), jump[1:][kk, jj])
+    # knots strictly inside an interval (same test as forcing_terms)
+    k_idx = np.floor(kt / dt + 1e-9).astype(int)
+    inner = (kt > k_idx * dt + 1e-12) & (kt < (k_idx + 1) * dt - 1e-12) & \
+        (k_idx >= 0) & (k_idx < n_steps)
+    if inner.any():
+        span = np.diff(kt)
+        seg = np.zeros((kt.size + 1, m))     # slope of segment i−1 .. i (0 outside)
+        ok = span > 0
+        seg[1:-1][ok] = np.diff(kv, axis=0)[ok] / span[ok, None]
+        tau, first = np.unique(kt[inner], return_index=True)
+        idx_first = np.flatnonzero(inner)[first]
+        idx_last = np.searchsorted(kt, tau, side="right") - 1
+        dslope = seg[idx_last + 1] - seg[idx_first]            # (n_tau, m)
+        djump = kv[idx_last] - kv[idx_first]
+        k_tau = k_idx[idx_first]
+        h = (k_tau + 1) * dt - tau
+        ti, jj = np.nonzero((dslope != 0) | (djump != 0))
+        if ti.size:
+            add(k_tau[ti], jj, h[ti], dslope[ti, jj], djump[ti, jj])
+    events = {k: np.concatenate(v) for k, v in ev.items()} if ev["k"] else None
+    return GridRoad(s, dt, rdot_end, events)
+
+
+# -- the plan: every matrix the blocked evaluation needs, for one model (or a stack) -----------
+class ScanPlan:
+    """Matrices for evaluating chosen columns L steps at a time, for one or many models.
+
+    Built from stacked (M_, …) discretisations so a sweep over parameter sets shares every
+    matrix product.  ``columns`` are names as in :func:`column_names`.
+    """
+
+    def __init__(self, A, B, Phi, G1, G2, Cy, Dy, Dd, dt, block):
+        A, B, Phi, G1, G2, Cy, Dy, Dd = (np.asarray(a, float) for a in
+                                         (A, B, Phi, G1, G2, Cy, Dy, Dd))
+        if Phi.ndim == 2:
+            A, B, Phi, G1, G2, Cy, Dy, Dd = (a[None] for a in (A, B, Phi, G1, G2, Cy, Dy, Dd))
+        Mb, ns, m = B.shape
+        p = Cy.shape[1]
+        L = int(block)
+        self.dt, self.L, self.ns, self.m, self.p, self.Mb = float(dt), L, ns, m, p, Mb
+        self.A, self.B, self.Phi, self.G1, self.G2 = A, B, Phi, G1, G2
+        self.Cy, self.Dy, self.Dd = Cy, Dy, Dd
+        self.Ghat = Phi @ G2 + G1 - G2
+        Fp = _powers(Phi, L + 1)                                 # (Mb, L+1, ns, ns)
+        self.Fp = Fp
+        self.PhiL = np.ascontiguousarray(Fp[:, L])
+        self.PhiL0 = np.ascontiguousarray(Fp[0, L])   # one object: linear_scan caches on it
+        # (Φ^(L−1−i))ᵀ for i = 0..L−1: carries of state kicks
+        self.FpT_rev0 = np.ascontiguousarray(np.swapaxes(Fp[0, L - 1::-1], -1, -2))
+        CF = Cy[:, None] @ Fp[:, :L]                             # (Mb, L, p, ns): C Φ^j
+        H = CF @ self.Ghat[:, None]                              # (Mb, L, p, m):  C Φ^j Ĝ
+        # block Toeplitz by one gather: input i -> output j uses d = j − 1 − i (j > i)
+        ii, jj = np.meshgrid(np.arange(L), np.arange(L), indexing="ij")
+        d_idx = jj - 1 - ii
+        lower = d_idx >= 0
+        Hg = H[:, np.where(lower, d_idx, 0)]                     # (Mb, i, j, p, m)
+        Hg[:, ~lower] = 0.0
+        ar = np.arange(L)
+        diag = np.swapaxes(Cy @ G2 + Dy, -1, -2)                 # (Mb, m, p)
+        Hg[:, ar, ar] = np.swapaxes(diag, -1, -2)[:, None]       # (p, m) blocks
+        # ṙ_k = (s_k+1 − s_k−1) / (2 dt) on the grid (GridRoad.rdot_terms adds the rest)
+        half = np.swapaxes(Dd / (2 * dt), -1, -2)                # (Mb, m, p)
+        Hg[:, ar[1:], ar[:-1]] += (Dd / (2 * dt))[:, None]       # input i -> output i − 1
+        Hg[:, ar[:-1], ar[1:]] -= (Dd / (2 * dt))[:, None]       # input i -> output i + 1
+        self.half_T = half
+        # carry inputs: rows i = (Φ^(L−1−i) Ĝ)ᵀ
+        W = Fp[:, L - 1::-1] @ self.Ghat[:, None]                # (Mb, L, ns, m)
+        if Mb == 1:
+            T = np.transpose(Hg, (0, 1, 4, 2, 3))                # (1, i, m, j, p)
+            self.T_im = np.ascontiguousarray(T).reshape(1, L * m, L * p)   # rows (i, input)
+            # per input wheel: rows = position i, columns = (output position j, p)
+            self.Tw = np.ascontiguousarray(np.transpose(Hg, (0, 4, 1, 2, 3))).reshape(
+                1, m, L, L * p)
+            self.Wcw = np.ascontiguousarray(np.moveaxis(W, 3, 1))        # (1, m, L, ns)
+            self.Wc_im = np.swapaxes(W, -1, -2).reshape(1, L * m, ns)
+        else:    # one road, many models: per wheel, all models side by side in columns
+            self.T_wide = np.ascontiguousarray(np.transpose(Hg, (4, 1, 0, 2, 3))).reshape(
+                m, L, Mb * L * p)
+            self.W_wide = np.ascontiguousarray(np.transpose(W, (3, 1, 0, 2))).reshape(
+                m, L, Mb * ns)
+        # free response of a carry: columns j = (C Φ^j)ᵀ
+        self.P = np.moveaxis(np.swapaxes(CF, -1, -2), 1, 2).reshape(Mb, ns, L * p)
+        # response inside a block to a state kick δ at position i: (C Φ^(j−1−i))ᵀ, j > i
+        self._CFt = np.swapaxes(CF, -1, -2)                      # (Mb, L, ns, p)
+        self._d_idx, self._Q = d_idx, None
+        # Taylor terms A^j B for the event forcing (exact sub-interval integrals)
+        self.taylor = self._taylor_terms(A, B, dt)
+
+    @property
+    def Q(self):
+        """(Mb, L, ns, L p): outputs j > i of a state kick at block position i (lazy)."""
+        if self._Q is None:
+            d_idx = self._d_idx
+            lower = d_idx >= 0
+            Qg = self._CFt[:, np.where(lower, d_idx, 0)]             # (Mb, i, j, ns, p)
+            Qg[:, ~lower] = 0.0
+            self._Q = np.ascontiguousarray(np.transpose(Qg, (0, 1, 3, 2, 4))).reshape(
+                self.Mb, self.L, self.ns, self.L * self.p)
+        return self._Q
+
+    @staticmethod
+    def _taylor_terms(A, B, dt, max_terms=40):
+        """``A^j B`` for j < J, J where the terms (dt^j / j!) have died out; None if slow.
+
+        The sub-interval integrals are power series in h ≤ dt with these terms; if they do
+        not fall below 1e-18 of the leading one within ``max_terms`` (a very stiff model
+        or a long dt), the events fall back to one matrix exponential each.
+        """
+        AB = [B]
+        scale = np.max(np.abs(B)) or 1.0
+        small = 0
+        coef = 1.0
+        for j in range(1, max_terms):
+            AB.append(A @ AB[-1])
+            coef *= dt / (j + 1)
+            if np.max(np.abs(AB[-1])) * coef * dt ** 0 <= 1e-18 * scale:
+                small += 1
+                if small >= 3:
+                    return np.stack(AB, axis=1)
+            else:
+                small = 0
+        return None
+
+    @classmethod
+    def for_model(cls, model, dt, columns, block=None):
+        disc = _discretisation(model, dt)
+        Cy, Dy, Dd = output_rows(model, columns, disc.E)
+        return cls(disc.A, disc.B, disc.Phi, disc.G1, disc.G2, Cy, Dy, Dd, dt,
+                   block or default_block(len(columns)))
+
+    def event_forcing(self, h, inputs, dslope, djump, model_index=None):
+        """δ (E, ns): exact forcing of kinks/jumps at time h before their interval's end.
+
+        With Γ1(h) = ∫_0^h e^{Aσ} B dσ and R(h) = ∫_0^h e^{Aσ} B (h − σ) dσ
+        (so G1 = Γ1(dt), G2 = R(dt)/dt), a slope change Δ at h adds (R(h) − R(dt) h/dt) Δ and a jump Δ adds
+        (Γ1(h) − R(dt)/dt) Δ to what the regular grid formula already contains.
+        """
+        dt = self.dt
+        mi = np.zeros(len(h), int) if model_index is None else model_index
+        if self.taylor is not None:
+            J = self.taylor.shape[1]
+            pw = np.arange(J)
+            fact1 = np.array([math.factorial(j + 1) for j in pw], float)
+            fact2 = fact1 * (pw + 2)
+            hp = np.cumprod(np.broadcast_to(h[:, None], (len(h), J + 1)), axis=1)  # h^1..
+            dtp = dt ** (pw + 1)
+            ck = (hp[:, 1:] - dtp * h[:, None]) / fact2
+            cj = hp[:, :-1] / fact1 - dtp / fact2
+            coef = ck * dslope[:, None] + cj * djump[:, None]        # (E, J)
+            if self.Mb == 1:                                         # per input: no gather
+                out = np.empty((len(h), self.ns))
+                for j in range(self.m):
+                    sel = inputs == j
+                    if sel.any():
+                        out[sel] = coef[sel] @ self.taylor[0, :, :, j]
+                return out
+            ABj = self.taylor[mi, :, :, inputs]                      # (E, J, ns)
+            return np.einsum("ej,ejn->en", coef, ABj)
+        out = np.empty((len(h), self.ns))                           # large ‖A dt‖: expm
+        R_dt = self.G2 * dt
+        for e in range(len(h)):
+            b, j = mi[e], inputs[e]
+            if h[e] > 0:
+                _, g1, g2 = foh_matrices(self.A[b], self.B[b], h[e])
+            else:
+                g1 = g2 = np.zeros((self.ns, self.m))
+            out[e] = ((g2 * h[e] - R_dt[b] * h[e] / dt)[:, j] * dslope[e]
+                      + (g1 - R_dt[b] / dt)[:, j] * djump[e])
+        return out
+
+
+def default_block(p: int) -> int:
+    """Block length: longer blocks amortise Python, but cost grows with outputs × L."""
+    return 64 if p <= 8 else 16
+
+
+# -- BLAS threads: the products here are small, and OpenBLAS threads only add overhead --------
+_BLAS_LIBS = None
+
+
+def _openblas_libs():
+    """(set, get) thread-count functions of every OpenBLAS loaded in this process."""
+    global _BLAS_LIBS
+    if _BLAS_LIBS is not None:
+        return _BLAS_LIBS
+    import ctypes
+
+    libs = []
+    try:
+        with open("/proc/self/maps") as fh:
+            paths = sorted({line.split()[-1] for line in fh if "openblas" in line.lower()
+                            and line.split()[-1].startswith("/")})
+    except OSError:
+        paths = []
+    for path in paths:
+        try:
+            lib = ctypes.CDLL(path)
+        except OSError:
+            continue
+        for setter, getter in (("scipy_openblas_set_num_threads64_",
+                                "scipy_openblas_get_num_threads64_"),
+                               ("scipy_openblas_set_num_threads",
+                                "scipy_openblas_get_num_threads"),
+                               ("openblas_set_num_threads", "openblas_get_num_threads")):
+            if hasattr(lib, setter) and hasattr(lib, getter):
+                libs.append((getattr(lib, setter), getattr(lib, getter)))
+                break
+    _BLAS_LIBS = libs
+    return libs
+
+
+def set_blas_threads(n: int) -> list:
+    """Set the OpenBLAS thread count of this process (no-op without OpenBLAS); old counts."""
+    old = []
+    for setter, getter in _openblas_libs():
+        old.append(int(getter()))
+        setter(int(n))
+    return old
+
+
+class blas_threads:
+    """``with blas_threads(1): …`` — a tiny threadpoolctl for OpenBLAS."""
+
+    def __init__(self, n: int = 1):
+        self.n = n
+
+    def __enter__(self):
+        self.old = set_blas_threads(self.n)
+        return self
+
+    def __exit__(self, *exc):
+        for (setter, _), o in zip(_openblas_libs(), self.old):
+            setter(o)
+
+
+def scan_outputs(plan, road, z0=None, skip_flat: bool = True, out=None):
+    """Columns y (B, N+1, p) of the blocked recursion for a batch of roads or models.
+
+    Either ``plan`` holds one model and ``road`` B roads, or ``plan`` holds B models and
+    ``road`` one road.  ``z0`` (B, ns) is the shifted initial state x0 − G2 s_0 (default:
+    rest at equilibrium).  ``skip_flat`` skips the road part of every (block, wheel) whose
+    road samples are all zero — a flat road between bumps contributes nothing, exactly.
+    Runs with one BLAS thread (the products are small; for parallelism use processes,
+    as :func:`bumplib.sweep` (in :mod:`bumplib.sweeps`) does).  ``out``: a (B, nb, L p) work array to reuse (the
+    result is then a view of it).
+    """
+    with blas_threads(1):
+        return _scan_outputs(plan, road, z0, skip_flat, out)
+
+
+def _scan_outputs(plan: ScanPlan, road: GridRoad, z0=None, skip_flat: bool = True,
+                  out=None):
+    """Columns y (B, N+1, p) of the blocked recursion for a batch of roads or models.
+
+    Either ``plan`` holds one model and ``road`` B roads, or ``plan`` holds B models and
+    ``road`` one road.  ``z0`` (B, ns) is the shifted initial state x0 − G2 s_0 (default:
+    rest at equilibrium).  ``skip_flat`` skips the road part of every (block, wheel) whose
+    road samples are all zero — a flat road between bumps contributes nothing, exactly.
+    """
+    s = road.s
+    Bs, N1, m = s.shape
+    Mb, L, p, ns = plan.Mb, plan.L, plan.p, plan.ns
+    if Bs > 1 and Mb > 1:
+        raise ValueError("scan_outputs: batch either roads or models, not both")
+    B = max(Bs, Mb)
+    N = N1 - 1
+    nbf, nb = N1 // L, -(-N1 // L)
+    s_w = np.moveaxis(s, 2, 1)                                 # (Bs, m, N1)
+    if not s_w.flags.c_contiguous:
+        s_w = np.ascontiguousarray(s_w)
+    full = s_w[:, :, :nbf * L].reshape(Bs, m, nbf, L)          # a view, no copy
+    tail = None
+    if nb > nbf:                                               # last block: hold s_N
+        tail = np.empty((Bs, m, L))
+        tail[:, :, :N1 - nbf * L] = s_w[:, :, nbf * L:]
+        tail[:, :, N1 - nbf * L:] = s_w[:, :, -1:]
+    if z0 is None:
+        z0 = -(s[:, 0] @ np.swapaxes(plan.G2[0], 0, 1)) if Mb == 1 else \
+            -(plan.G2 @ s[0, 0])
+    z0 = np.broadcast_to(np.asarray(z0, float), (B, ns))
+    act = road.active_blocks(L, nb) if skip_flat else np.ones((Bs, m, nb), bool)
+    if act is None:
+        act = np.concatenate([full.any(axis=3)] + ([tail.any(axis=2)[:, :, None]]
+                                                   if tail is not None else []), axis=2)
+    W = np.zeros((B, nb, ns))
+    pieces = []
+    if Bs == 1 and Mb == 1 and s.flags.c_contiguous:     # one road: all wheels per product
+        rows = np.flatnonzero(act[0].any(axis=0))
+        X = np.empty((rows.size, L * m))
+        in_full = rows < nbf
+        X[in_full] = s[0, :nbf * L].reshape(nbf, L * m)[rows[in_full]]
+        if tail is not None and not in_full.all():
+            X[~in_full] = np.swapaxes(tail[0], 0, 1).reshape(-1)
+        zeros = np.zeros(rows.size, int)
+        pieces.append((zeros, rows, X @ plan.T_im[0]))
+        W[0, rows] += X @ plan.Wc_im[0]
+        act = act[:, :0]                                 # done: skip the per-wheel loop
+    for j in range(act.shape[1]):
+        bb, kb = np.nonzero(act[:, j])
+        if bb.size == 0:
+            continue
+        X = np.empty((bb.size, L))
+        in_full = kb < nbf
+        X[in_full] = full[bb[in_full], j, kb[in_full]]
+        if tail is not None and not in_full.all():
+            X[~in_full] = tail[bb[~in_full], j]
+        if Mb == 1:
+            pieces.append((bb, kb, X @ plan.Tw[0, j]))
+            W[bb, kb] += X @ plan.Wcw[0, j]
+        else:   # one road, many models: one wide product over all models' matrices
+            Tj, Wj = plan.T_wide[j], plan.W_wide[j]
+            pieces.append((slice(None), kb,
+                           np.moveaxis((X @ Tj).reshape(kb.size, Mb, L * p), 1, 0)))
+            W[:, kb] += np.moveaxis((X @ Wj).reshape(kb.size, Mb, ns), 1, 0)
+    ev = road.events
+    E = ev["k"].size
+    if E:
+        if Mb == 1:
+            bi = ev["road"]
+            mi = np.zeros(E, int)
+            k, j, h, dsl, djp = ev["k"], ev["input"], ev["h"], ev["dslope"], ev["djump"]
+        else:   # every model sees every event of the one road
+            bi = np.repeat(np.arange(Mb), E)
+            mi = bi
+            k, j, h, dsl, djp = (np.tile(ev[key], Mb) for key in
+                                 ("k", "input", "h", "dslope", "djump"))
+        delta = plan.event_forcing(h, j, dsl, djp, mi)             # (E', ns)
+        blk, pos = k // L, k % L
+        # a kick δ at block position i: Φ^(L−1−i) δ into the carry, C Φ^(j−1−i) δ into
+        # the block's outputs j > i; computed per position (slices, no gathers)
+        order = np.argsort(pos, kind="stable")
+        bi, blk, pos, mi, delta = bi[order], blk[order], pos[order], mi[order], delta[order]
+        cuts = np.flatnonzero(np.r_[True, pos[1:] != pos[:-1], True])
+        dW = np.empty((delta.shape[0], ns))
+        dY = np.empty((delta.shape[0], L * p))
+        for a, b in zip(cuts[:-1], cuts[1:]):
+            i = pos[a]
+            if Mb == 1:
+                dW[a:b] = delta[a:b] @ plan.FpT_rev0[i]
+                dY[a:b] = delta[a:b] @ plan.Q[0, i]
+            else:
+                mm = mi[a:b]
+                dW[a:b] = np.einsum("en,emn->em", delta[a:b], plan.Fp[mm, L - 1 - i])
+                dY[a:b] = np.einsum("en,enq->eq", delta[a:b], plan.Q[mm, i])
+        key = bi * nb + blk
+        ukey, first = np.unique(key, return_index=True)
+        if ukey.size == key.size:                          # one event per block: plain adds
+            W[bi, blk] += dW
+            ev_Y = (bi, blk, dY, None)
+        else:
+            np.add.at(W, (bi, blk), dW)
+            ev_Y = (bi, blk, dY, first)
+    F = plan.PhiL0 if Mb == 1 else plan.PhiL
+    c = linear_scan(F, W, z0, loop_below=48 if B < 16 else 1 << 30)   # (B, nb+1, ns)
+    if out is not None and out.shape == (B, nb, L * p):
+        Y = np.matmul(c[:, :nb], plan.P[0] if Mb == 1 else plan.P, out=out)
+    else:
+        Y = c[:, :nb] @ (plan.P[0] if Mb == 1 else plan.P)          # (B, nb, L p)
+    for bb, kb, piece in pieces:
+        Y[bb, kb] += piece
+    if E:
+        eb, ek, dY, first = ev_Y
+        if first is None:
+            Y[eb, ek] += dY
+        else:                                              # a block holds several events
+            rest = np.ones(eb.size, bool)
+            rest[first] = False
+            Y[eb[first], ek[first]] += dY[first]
+            np.add.at(Y, (eb[rest], ek[rest]), dY[rest])
+    Y = Y.reshape(B, nb * L, p)
+    if np.any(plan.Dd):       # columns that feel the road rate directly (tyre forces, q̈_wheel)
+        _rdot_columns(plan, road, Y.reshape(B, nb, L * p), s, nb, L, p, N, Mb)
+    return Y[:, :N1]
+
+
+def _rdot_columns(plan, road, Y, s, nb, L, p, N, Mb):
+    """Add the ṙ feedthrough that the block products leave out (in place)."""
+    # central difference of ṙ across block edges: s_bL−1 into row 0, s_(b+1)L into row L−1
+    s_prev = s[:, np.maximum(np.arange(nb) * L - 1, 0)]             # (Bs, nb, m)
+    s_next = s[:, np.minimum(np.arange(1, nb + 1) * L, N)]
+    if Mb == 1:
+        Y[:, :, (L - 1) * p:] += s_next @ plan.half_T[0]
+        Y[:, :, :p] -= s_prev @ plan.half_T[0]
+    else:
+        Y[:, :, (L - 1) * p:] += np.einsum("km,imp->ikp", s_next[0], plan.half_T)
+        Y[:, :, :p] -= np.einsum("km,imp->ikp", s_prev[0], plan.half_T)
+    Y = Y.reshape(Y.shape[0], nb * L, p)
+    # ṙ beyond the central difference: kinks/steps inside intervals, steps, the end rows
+    rb, rk, rj, rv = road.rdot_terms()
+    if Mb == 1:
+        np.add.at(Y, (rb, rk), plan.Dd[0][:, rj].T * rv[:, None])
+    else:
+        for k_, j_, v_ in zip(rk, rj, rv):
+            Y[:, k_] += plan.Dd[:, :, j_] * v_
+
+
+_PLAN_CACHE: dict = {}
+
+
+def _plan(model, dt, columns):
+    """Cached :class:`ScanPlan`; ``columns=None`` gives the state x itself."""
+    key = (id(model), float(dt), None if columns is None else tuple(columns))
+    hit = _PLAN_CACHE.get(key)
+    if hit is None or hit[0] is not model:
+        if len(_PLAN_CACHE) > 64:
+            _PLAN_CACHE.clear()
+        if columns is None:
+            disc = _discretisation(model, dt)
+            ns, m = disc.B.shape
+            plan = ScanPlan(disc.A, disc.B, disc.Phi, disc.G1, disc.G2, np.eye(ns),
+                            np.zeros((ns, m)), np.zeros((ns, m)), dt, default_block(ns))
+        else:
+            plan = ScanPlan.for_model(model, dt, columns)
+        hit = _PLAN_CACHE[key] = (model, plan)
+    return hit[1]
 
 
 def _simulate_nonlinear(model: NonlinearModel, knots: Knots, n_steps, dt, x0,

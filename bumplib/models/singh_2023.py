@@ -576,8 +576,8 @@ def run_case(model, height: float, speed_kmh: float, shape: str = "arc",
 
 def _sweep_one_height(model, height, speeds_kmh, shape, length, dt, settle, outputs,
                       reducer, both_tracks=True):
-    """One :func:`bumplib.sweep.sweep` over the speeds for one bump; common t_end (s)."""
-    from ..sweep import sweep
+    """One :func:`bumplib.sweeps.sweep` over the speeds for one bump; common t_end (s)."""
+    from ..sweeps import sweep
 
     prof = bump(shape, height, length)
     wb = model.input_positions["r_rl"][0]
@@ -610,7 +610,7 @@ def run_cases(model, heights=HEIGHTS, speeds_kmh=SPEEDS_KMH, shape="arc", length
               engine: str = "sweep") -> pd.DataFrame:
     """All height × speed cases; tidy DataFrame of time series.
 
-    ``engine="sweep"``: one :func:`bumplib.sweep.sweep` per height over all speeds (same
+    ``engine="sweep"``: one :func:`bumplib.sweeps.sweep` per height over all speeds (same
     exact recursion, batched; every speed runs to the t_end of the slowest one);
     ``engine="loop"``: a plain loop over :func:`run_case` (:func:`bumplib.simulate`).
     Columns: height (m), speed_kmh, t (s), t_bump (s), and the ``outputs``;

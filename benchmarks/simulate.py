@@ -1,0 +1,331 @@
+"""Benchmark of bumplib's simulator (issue 5): prints one line per target, exits 1 if missed.
+
+Run:  .venv/bin/python benchmarks/simulate.py          (about a minute on 2 cores)
+
+Workload (issue 5): the Viet Dung 2025 8-DoF car + seat (Tab. 1), four half-sine bumps per
+side (Eqs (9)-(10): 0.10 m left, 0.15 m right, 2 m long, staggered), 10 s at dt = 1 ms.
+
+Definitions used below
+* peak: the matrix-multiply rate of this machine, measured here with a large numpy matmul
+  on all cores (best of a few).  Peak sims/s = peak FLOP/s / (2 N ns²): the cost of the
+  bare state update x ← Φ x for N = 10 000 steps and ns = 16 states, done at full matmul
+  speed.  "fraction of peak" = measured sims/s / peak sims/s.
+* single simulation: ``bl.simulate(model, knots, t_end=10, outputs=[Z_ddot, Z_a_ddot])``
+  (the public DataFrame path, incl. the tyre-lift check) vs ``scipy.integrate.solve_ivp``
+  RK45, rtol = 1e-8 (default atol), on the same piecewise-linear road (knots), with
+  accelerations from its states; both timed as the best of several runs.  Errors are
+  max |a − a_ref| / max |a_ref| against ``scipy.signal.lsim``
+  (an independent first-order-hold implementation, exact for this road).
+* batches: ``bl.sweep(...)`` including building the road inputs from the profiles.
+* cold start: a fresh interpreter running ``import bumplib`` and building every model in
+  ``bumplib.models.available()`` from its parameter file.
+
+Timings are noisy on a shared machine; the numbers are medians/best of a few runs.
+"""
+from __future__ import annotations
+
+import importlib
+import os
+import resource
+import subprocess
+import sys
+import textwrap
+import time
+import warnings
+
+import numpy as np
+import pandas as pd
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, ROOT)
+
+import bumplib as bl  # noqa: E402
+sw = importlib.import_module("bumplib.sweeps")
+
+S = importlib.import_module("bumplib.simulate")
+
+T_END, DT = 10.0, 1e-3
+OUTPUTS = ["Z_ddot", "Z_a_ddot"]
+TARGETS = {"single_ratio": 100.0, "roads_fraction": 0.5, "params_sims_s": 2000.0,
+           "cold_start_s": 3.0}
+RESULTS = []
+
+
+def report(name, value, target, ok, unit="", note=""):
+    status = "ok" if ok else ("MISSED" if ok is False else "info")
+    RESULTS.append((name, ok))
+    tgt = "" if target is None else f"  (target {target})"
+    print(f"{name:<44s} {value:>12s} {unit:<8s}{tgt}  [{status}] {note}", flush=True)
+
+
+# --------------------------------------------------------------------------------------------
+def workload():
+    """Model and road of the issue; falls back (with a message) if a piece is missing."""
+    try:
+        vd = bl.models.viet_dung_2025
+        model = vd.build(bl.load_params("viet_dung_2025"))
+        system = vd.system()
+        try:
+            prof = vd.road_profiles("semi-sine")
+            left, right = prof["left"], prof["right"]
+        except AttributeError:
+            left, right = _paper_bumps()
+        return model, system, left, right, "Viet Dung 2025 8-DoF + seat (Tab. 1)"
+    except Exception as exc:  # noqa: BLE001 - any failure: say so and go on
+        print(f"NOTE: bumplib.models.viet_dung_2025 is not usable ({type(exc).__name__}: "
+              f"{exc}); benchmarking a numpy-built 8-DoF stand-in instead", flush=True)
+        model = _stand_in()
+        left, right = _paper_bumps()
+        return model, None, left, right, "numpy 8-DoF stand-in (NOT the paper's model)"
+
+
+def _paper_bumps():
+    V = 30 / 3.6
+    left = bl.roads.sequence(bl.roads.half_sine(0.10, 2.0).components[0].shape,
+                             [V * (1.2 + 1.44 * k) for k in range(4)])
+    right = bl.roads.sequence(bl.roads.half_sine(0.15, 2.0).components[0].shape,
+                              [V * (1.8 + 1.44 * k) for k in range(4)])
+    return left, right
+
+
+def _stand_in():
+    """A Tab. 1-like full car + seat written directly in numpy (for the fallback only)."""
+    Mb, Jx, Jy, ma, mu = 1650.0, 600.0, 3000.0, 100.0, 45.0
+    ks, cs, kt, ct, ka, ca = 18e3, 1500.0, 220e3, 800.0, 1200.0, 2500.0
+    a1, a2, b1, b2, rx, ry = 1.3, 1.5, 0.92, 0.94, 0.65, 0.3
+    corners = [(-a1, -b1), (-a1, b2), (a2, -b1), (a2, b2)]     # Z_S = Z + x θ + y φ
+    n = 8
+    K, C = np.zeros((n, n)), np.zeros((n, n))
+    for w, (x, y) in enumerate(corners):
+        g = np.zeros(n)
+        g[:3] = [1, x, y]
+        g[3 + w] = -1
+        K += ks * np.outer(g, g)
+        C += cs * np.outer(g, g)
+        K[3 + w, 3 + w] += kt
+        C[3 + w, 3 + w] += ct
+    g = np.zeros(n)
+    g[[0, 1, 2, 7]] = [-1, rx, ry, 1]
+    K += ka * np.outer(g, g)
+    C += ca * np.outer(g, g)
+    B_r, B_rd = np.zeros((n, 4)), np.zeros((n, 4))
+    for w in range(4):
+        B_r[3 + w, w], B_rd[3 + w, w] = kt, ct
+    coords = ["Z", "theta", "phi", "Z_1L", "Z_1R", "Z_2L", "Z_2R", "Z_a"]
+    return bl.LinearModel(np.diag([Mb, Jy, Jx, mu, mu, mu, mu, ma]), C, K, B_r, B_rd,
+                          coords, ["q_1L", "q_1R", "q_2L", "q_2R"],
+                          input_positions={"q_1L": (0.0, "left"), "q_1R": (0.0, "right"),
+                                           "q_2L": (2.8, "left"), "q_2R": (2.8, "right")})
+
+
+# --------------------------------------------------------------------------------------------
+def matmul_peak():
+    """FLOP/s of a large matmul on all cores (best of 3)."""
+    n = 2000
+    rng = np.random.default_rng(0)
+    a, b = rng.random((n, n)), rng.random((n, n))
+    a @ b
+    best = np.inf
+    for _ in range(3):
+        t = time.perf_counter()
+        a @ b
+        best = min(best, time.perf_counter() - t)
+    return 2 * n**3 / best
+
+
+def timeit(f, repeat=7, number=1):
+    f()
+    ts = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        for _ in range(number):
+            f()
+        ts.append((time.perf_counter() - t) / number)
+    return float(np.median(ts)), float(np.min(ts))
+
+
+def accelerations(model, X, knots, tk):
+    """Z_ddot, Z_a_ddot from states x = [q, q̇ − E r] (same ṙ convention as bl.simulate)."""
+    road = S.grid_road(S.Knots(knots.index.to_numpy(float), knots.to_numpy(float)),
+                       tk.size - 1, DT)
+    Cy, Dy, Dd = S.output_rows(model, OUTPUTS)
+    return X @ Cy.T + road.s[0] @ Dy.T + road.rdot()[0] @ Dd.T
+
+
+def single(model, left, right):
+    from scipy import signal
+    from scipy.integrate import solve_ivp
+
+    V = 30 / 3.6
+    knots = bl.roads.wheel_inputs(model, left, right, speed=V, t_end=T_END, dt=DT)
+    tk = np.arange(int(round(T_END / DT)) + 1) * DT
+    A, B, E = S.state_space(model)
+    tkn, vkn = knots.index.to_numpy(float), knots.to_numpy(float)
+    dv = np.diff(vkn, axis=0)
+    span = np.diff(tkn)
+    slope = np.divide(dv, span[:, None], out=np.zeros_like(dv), where=span[:, None] > 0)
+
+    def road(t):
+        i = min(max(int(np.searchsorted(tkn, t, side="right")) - 1, 0), tkn.size - 2)
+        return vkn[i] + (t - tkn[i]) * slope[i]
+
+    def rhs(t, x):
+        return A @ x + B @ road(t)
+
+    x0 = np.zeros(A.shape[0])
+    t_rk = np.inf
+    for _ in range(3):                      # best of 3 (shared machine)
+        t0 = time.perf_counter()
+        sol = solve_ivp(rhs, (0.0, T_END), x0, method="RK45", rtol=1e-8, t_eval=tk)
+        t_rk = min(t_rk, time.perf_counter() - t0)
+    if not sol.success:
+        raise RuntimeError(sol.message)
+    # reference: scipy.signal.lsim, first-order hold on the grid (knots are the grid here)
+    on_grid = np.allclose(tkn, tk) if tkn.size == tk.size else False
+    u_grid = S._right_values(tkn, vkn, tk)
+    ns = A.shape[0]
+    _, _, X_ref = signal.lsim((A, B, np.eye(ns), np.zeros((ns, B.shape[1]))), u_grid, tk,
+                              X0=x0, interp=True)
+    a_ref = accelerations(model, X_ref, knots, tk)
+    a_rk = accelerations(model, sol.y.T, knots, tk)
+    warnings.simplefilter("ignore", bl.WheelLiftWarning)
+    med, best = timeit(lambda: bl.simulate(model, knots, t_end=T_END, dt=DT, outputs=OUTPUTS),
+                       repeat=30)
+    ours = bl.simulate(model, knots, t_end=T_END, dt=DT, outputs=OUTPUTS).to_numpy()
+    err = lambda a: np.max(np.abs(a - a_ref).max(0) / np.abs(a_ref).max(0))  # noqa: E731
+    e_rk, e_ours = err(a_rk), err(ours)
+    ratio = t_rk / best
+    report("single: RK45 rtol=1e-8 time (best of 3)", f"{t_rk * 1e3:.1f}", None, None, "ms",
+           f"{sol.nfev} rhs calls, default atol 1e-6")
+    report("single: bl.simulate time (best of 30)", f"{best * 1e3:.2f}", None, None, "ms",
+           f"median {med * 1e3:.2f} ms")
+    report("single: speed-up over RK45", f"{ratio:.0f}x", f">= {TARGETS['single_ratio']:.0f}x",
+           ratio >= TARGETS["single_ratio"], "", f"(median/median about {t_rk / med:.0f}x)")
+    note = "" if on_grid else "(reference lsim samples the knots on the grid)"
+    report("single: accel error ours vs RK45", f"{e_ours:.1e}", "<= RK45's", e_ours <= e_rk,
+           "rel", f"RK45 {e_rk:.1e} {note}")
+    ref_loop = timeit(lambda: S.simulate_reference(model, knots, t_end=T_END, dt=DT,
+                                                   outputs=OUTPUTS), repeat=2)[0]
+    report("single: reference loop (info)", f"{ref_loop * 1e3:.1f}", None, None, "ms",
+           f"blocked scan is {ref_loop / med:.0f}x faster")
+    return knots
+
+
+def road_cases(n=1000, seed=1):
+    rng = np.random.default_rng(seed)
+    return pd.DataFrame({"speed": rng.uniform(25, 40, n) / 3.6,
+                         "left_scale": rng.uniform(0.5, 1.5, n),
+                         "right_scale": rng.uniform(0.5, 1.5, n)})
+
+
+def batch_roads(model, left, right, peak_sims):
+    cases = road_cases()
+    kw = dict(outputs=OUTPUTS, reducer="peak", t_end=T_END, dt=DT, left=left, right=right,
+              progress=False)
+    rates = {}
+    for label, workers in (("1 process", 1), ("all cores", sw._available_cores())):
+        best = np.inf
+        for _ in range(3):                  # best of 3 (shared machine)
+            t = time.perf_counter()
+            res = bl.sweep(model, cases, workers=workers, **kw)
+            best = min(best, time.perf_counter() - t)
+        rates[label] = len(cases) / best
+        report(f"roads x1000: sims/s ({label})", f"{rates[label]:.0f}", None, None, "sims/s",
+               f"{rates[label] / peak_sims:.0%} of peak")
+    assert len(res) == len(cases) and np.all(np.isfinite(res.filter(like="_peak")))
+    frac = max(rates.values()) / peak_sims
+    report("roads x1000: fraction of 2-core matmul peak", f"{frac:.0%}",
+           f">= {TARGETS['roads_fraction']:.0%}", frac >= TARGETS["roads_fraction"], "",
+           "incl. building the road inputs")
+
+
+def batch_params(model, system, knots, peak_sims):
+    if system is None:
+        report("params x1000", "skipped", None, None, "", "needs the symbolic model")
+        return
+    rng = np.random.default_rng(2)
+    n = 1000
+    p0 = model.params
+    names = [k for k in ("K_1L", "K_1R", "K_2L", "K_2R", "C_1L", "C_1R", "C_2L", "C_2R",
+                         "K_a", "C_a") if k in p0]
+    cases = pd.DataFrame({k: p0[k] * rng.uniform(0.7, 1.3, n) for k in names})
+    kw = dict(outputs=OUTPUTS, reducer="peak", t_end=T_END, dt=DT, road=knots, system=system,
+              progress=False)
+    rates = {}
+    for label, workers in (("1 process", 1), ("all cores", sw._available_cores())):
+        best = np.inf
+        for _ in range(3):                  # best of 3 (shared machine)
+            t = time.perf_counter()
+            bl.sweep(model, cases, workers=workers, **kw)
+            best = min(best, time.perf_counter() - t)
+        rates[label] = n / best
+        report(f"params x1000: sims/s ({label})", f"{rates[label]:.0f}", None, None, "sims/s",
+               f"{rates[label] / peak_sims:.0%} of peak")
+    best = max(rates.values())
+    report("params x1000: sims/s", f"{best:.0f}", f">= {TARGETS['params_sims_s']:.0f}",
+           best >= TARGETS["params_sims_s"], "sims/s", f"{best / peak_sims:.0%} of peak")
+
+
+def cold_start():
+    code = textwrap.dedent("""
+        import time, json, warnings
+        t0 = time.perf_counter()
+        import bumplib
+        t_import = time.perf_counter() - t0
+        per = {}
+        for name in bumplib.models.available():
+            t = time.perf_counter()
+            try:
+                mod = getattr(bumplib.models, name)
+                mod.build(bumplib.load_params(name))
+                per[name] = time.perf_counter() - t
+            except Exception as exc:
+                per[name] = f"failed: {type(exc).__name__}: {exc}"[:120]
+        print(json.dumps({"import": t_import, "models": per,
+                          "total": time.perf_counter() - t0}))
+    """)
+    import json
+
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         cwd=ROOT, timeout=120)
+    if out.returncode != 0:
+        report("cold start", "failed", None, False, "", out.stderr.strip()[-200:])
+        return
+    info = json.loads(out.stdout.strip().splitlines()[-1])
+    report("cold start: import bumplib", f"{info['import']:.2f}", None, None, "s")
+    for name, v in info["models"].items():
+        shown = f"{v:.2f}" if isinstance(v, float) else "error"
+        report(f"cold start: build {name}", shown, None, None, "s",
+               "" if isinstance(v, float) else v)
+    report("cold start: import + build all models", f"{info['total']:.2f}",
+           f"<= {TARGETS['cold_start_s']:.0f} s", info["total"] <= TARGETS["cold_start_s"], "s")
+
+
+def main():
+    t_start = time.perf_counter()
+    model, system, left, right, label = workload()
+    ns = 2 * len(model.coordinates)
+    n_steps = int(round(T_END / DT))
+    peak = matmul_peak()
+    peak_sims = peak / (2 * n_steps * ns**2)
+    print(f"workload: {label}; {n_steps + 1} samples, {ns} states, outputs {OUTPUTS}")
+    report("matmul peak (all cores)", f"{peak / 1e9:.1f}", None, None, "GFLOP/s",
+           f"-> peak {peak_sims:.0f} sims/s")
+    knots = single(model, left, right)
+    batch_roads(model, left, right, peak_sims)
+    batch_params(model, system, knots, peak_sims)
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    rss_c = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+    all_states = 1000 * (n_steps + 1) * ns * 8 / 2**20
+    report("peak RSS (this process / largest child)", f"{rss:.0f}/{rss_c:.0f}", None, None,
+           "MB", f"(all states of 1000 runs would be {all_states:.0f} MB; sweeps keep the "
+           "metrics and one 64-run chunk of the 2 outputs)")
+    cold_start()
+    missed = [n for n, ok in RESULTS if ok is False]
+    print(f"total benchmark time {time.perf_counter() - t_start:.0f} s; "
+          f"{'all targets met' if not missed else 'MISSED: ' + ', '.join(missed)}")
+    return 1 if missed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,904 @@
+"""Fast sweeps: one model over many roads, or many parameter sets over one road.
+
+Everything here runs the same exact first-order-hold recursion as :func:`bumplib.simulate`
+(blocked: :func:`bumplib.simulate.scan_outputs`), for a whole batch at once, and keeps only
+the columns asked for.  Three layers:
+
+* :func:`road_batch` — a vectorised :func:`bumplib.roads.wheel_inputs` for many speeds and
+  height scales of one road layout, straight onto the time grid (no knots DataFrame).
+* :func:`simulate_roads` / :func:`simulate_models` — arrays ``(B, N+1, p)`` of the chosen
+  columns for B roads (one model) or B parameter sets (one road).
+* :func:`sweep` — a tidy DataFrame, one row per case: the case's columns plus reduced
+  metrics (peak |y|, rms, ISO 2631 a_w, die-out time …) per output; in chunks (memory
+  stays at one chunk of time series), on all cores when that is faster (processes with one
+  BLAS thread each), with a progress line on stderr when it runs long.
+
+Examples::
+
+    import bumplib as bl
+    vd = bl.models.viet_dung_2025
+    car = vd.build(bl.load_params("viet_dung_2025"))
+    prof = vd.road_profiles("semi-sine")                 # four bumps per side, Eqs (9)-(10)
+    cases = bl.sweeps.grid(speed=bl.kmh(np.arange(10, 55, 5)), scale=[0.5, 1, 1.5])
+    res = bl.sweep(car, cases, outputs=["Z_ddot", "Z_a_ddot"], reducer=["peak", "a_w"],
+                   t_end=10.0, left=prof["left"], right=prof["right"])
+    # many vehicles, one road: parameter columns + the symbolic system
+    stiff = bl.sweeps.grid(K_1L=[1.5e4, 1.8e4, 2.1e4], C_a=[1500.0, 2500.0])
+    res2 = bl.sweep(car, stiff, outputs=["Z_a_ddot"], t_end=10.0, system=vd.system(),
+                    road=vd.road_inputs(car, "semi-sine"))
+
+(``bl.sweeps`` is this module; ``bl.sweep`` is its :func:`sweep` function.)
+
+Running a sweep on a Dask cluster (optional; Dask is not a dependency of bumplib): split the
+cases into pieces and map :func:`sweep` over them, e.g.::
+
+    from dask.distributed import Client
+    client = Client("scheduler-address:8786")        # or Client() for a local cluster
+    pieces = [cases.iloc[i:i + 2000] for i in range(0, len(cases), 2000)]
+    futures = client.map(lambda c: bl.sweep(model_factory(), c, t_end=10.0, left=...,
+                                            right=..., outputs=[...], reducer="peak",
+                                            workers=1),
+                         pieces)
+    result = pd.concat(client.gather(futures), ignore_index=True)
+
+Build the model and the profiles *inside* the mapped function (``model_factory``): profiles
+hold lambdas, which do not pickle.  ``workers=1`` leaves the parallelism to Dask.
+"""
+from __future__ import annotations
+
+import importlib
+import os
+import sys
+import time
+from typing import Callable, Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+
+from .roads import Placed, Profile, check_speed, flat
+
+_simulate = importlib.import_module("bumplib.simulate")   # bl.simulate is the function
+GridRoad, ScanPlan, scan_outputs = (_simulate.GridRoad, _simulate.ScanPlan,
+                                    _simulate.scan_outputs)
+
+SNAP = 1e-9        # s: knots this close to a grid time are put on it (as wheel_inputs)
+
+
+set_blas_threads, blas_threads = _simulate.set_blas_threads, _simulate.blas_threads
+
+
+# --------------------------------------------------------------------------------------------
+# batched road inputs on the grid
+
+def _tracks(model, left, right, profile):
+    positions = getattr(model, "input_positions", None) or {}
+    out = []
+    for j, name in enumerate(model.inputs):
+        a, side = positions.get(name, (0.0, None))
+        if side == "left":
+            prof = left
+        elif side == "right":
+            prof = right
+        else:
+            prof = profile if profile is not None else left
+        out.append((j, float(a), side, prof if prof is not None else flat()))
+    return out
+
+
+def _as_array(x, B, name):
+    a = np.asarray(x, float)
+    if a.ndim == 0:
+        a = np.full(B, float(a))
+    if a.shape != (B,):
+        raise ValueError(f"{name} must be a number or an array of {B} values, got shape "
+                         f"{a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} contains NaN or inf")
+    return a
+
+
+def _window(comp):
+    """Road interval (x_lo, x_hi) in m where a component can be non-zero."""
+    if isinstance(comp, Placed):
+        return comp.x0, comp.x1
+    if hasattr(comp, "x_start") and hasattr(comp, "x_end"):
+        return float(comp.x_start), float(comp.x_end)
+    raise TypeError(f"road_batch cannot place a {type(comp).__name__}; use "
+                    "bumplib.roads.wheel_inputs per case")
+
+
+_TEMPLATES: dict = {}
+
+
+def _knot_template(prof):
+    """Breakpoints and steps of a profile with their one-sided heights (cached per object)."""
+    hit = _TEMPLATES.get(id(prof))
+    if hit is not None and hit[0] is prof:
+        return hit[1]
+    X = np.unique(np.concatenate([prof.breakpoints(), prof.steps()]))
+    out = (X, prof.height(X, side="left"), prof.height(X, side="right"))
+    if len(_TEMPLATES) > 64:
+        _TEMPLATES.clear()
+    _TEMPLATES[id(prof)] = (prof, out)
+    return out
+
+
+def _fill_track(s_w, j, comps, V, c, a, x_start, lead_time, dt, N1, windows, written):
+    """Add the heights of components at the grid times inside them (padded, per component)."""
+    B = V.size
+    base = (np.arange(B) * s_w.shape[1] + j) * N1                      # flat row offsets
+    flat = s_w.reshape(-1)
+    for comp in comps:
+        x_lo, x_hi = _window(comp)
+        t_lo = lead_time + (x_lo + a - x_start) / V
+        t_hi = lead_time + (x_hi + a - x_start) / V
+        k_lo = np.clip(np.ceil(t_lo / dt - 1e-6).astype(int), 0, N1)
+        k_hi = np.clip(np.floor(t_hi / dt + 1e-6).astype(int), -1, N1 - 1)
+        cnt = np.maximum(k_hi - k_lo + 1, 0)
+        width = int(cnt.max(initial=0))
+        if width == 0:
+            continue
+        has = cnt > 0
+        windows.append((np.flatnonzero(has), np.full(int(has.sum()), j), k_lo[has],
+                        k_hi[has]))
+        col = np.arange(width)
+        ks = k_lo[:, None] + col                                         # (B, width)
+        valid = col < cnt[:, None]
+        x = x_start + V[:, None] * (ks * dt - lead_time) - a
+        vals = _padded_height(comp, x, cnt) * c[:, None]
+        idx = (base[:, None] + ks)[valid]
+        flat[idx] += vals[valid]
+        written.append(idx)
+
+
+def _padded_height(comp, x, cnt):
+    """``comp.height(x, side="right")`` for rows of increasing positions (same numbers).
+
+    Row b holds ``cnt[b]`` valid positions (the rest is padding).  The ends of a shape
+    can only be met by the first or last valid position of a row, so only those are
+    checked against the exact one-sided rules of :meth:`Placed.height`.
+    """
+    if not isinstance(comp, Placed):
+        return comp.height(x.ravel(), side="right").reshape(x.shape)
+    shape = comp.shape
+    u = x - comp.x0
+    inside = (u > 0) & (u < shape.length)
+    with np.errstate(all="ignore"):
+        out = np.where(inside, shape.h(np.clip(u, 0.0, shape.length)), 0.0)
+    if any(0.0 < uj < shape.length for uj in shape.jumps):    # interior steps: check all
+        near = np.zeros(u.shape, bool)
+        for us in (0.0, shape.length, *shape.jumps):
+            near |= np.abs(u - us) <= 1e-12
+        rows, cols = np.nonzero(near)
+    else:
+        r = np.flatnonzero(cnt > 0)
+        rows = np.r_[r, r]
+        cols = np.r_[np.zeros(r.size, int), cnt[r] - 1]
+        uu = u[rows, cols]
+        keep = (np.abs(uu) <= 1e-12) | (np.abs(uu - shape.length) <= 1e-12)
+        rows, cols = rows[keep], cols[keep]
+    if rows.size:
+        out[rows, cols] = comp.height(x[rows, cols], side="right")
+    return out
+
+
+def road_batch(model, left: Profile | None = None, right: Profile | None = None, *,
+               speed, t_end: float, dt: float = 1e-3, left_scale=1.0, right_scale=1.0,
+               profile: Profile | None = None, x_start: float = 0.0,
+               lead_time: float = 0.0, out: np.ndarray | None = None) -> GridRoad:
+    """Road inputs of B cases at once: one road layout, per case a speed and height scales.
+
+    Case b drives the layout at ``speed[b]`` (m/s) with the left track's heights multiplied
+    by ``left_scale[b]`` and the right track's by ``right_scale[b]`` (inputs without a side
+    read ``profile`` or ``left`` and use ``left_scale``).  Geometry as in
+    :func:`bumplib.roads.wheel_inputs`: the contact of input i, a_i behind the front axle,
+    is at ``x_start + V (t − lead_time) − a_i``.
+
+    The result is the exact piecewise-linear road through the shape's heights at every grid
+    time and at every breakpoint (kink) and step of that wheel's own track, steps as
+    repeated times — what ``wheel_inputs`` builds, except that ``wheel_inputs`` also puts a
+    knot on every *other* wheel's breakpoint times.  For piecewise-linear shapes
+    (trapezoid, rectangle, ramp, step) the two roads are identical; for curved shapes they
+    differ between grid points by O(dt²) (the sampling error of either).
+
+    Parameters: ``speed``, ``left_scale``, ``right_scale`` numbers or arrays of B values;
+    ``t_end`` (s, required) and ``dt`` (s) give the grid; ``out`` an optional zeroed work
+    array (B, m, N+1) to fill (clear it afterwards with :func:`clear_road`).  Returns a
+    :class:`bumplib.simulate.GridRoad` with ``s`` of shape (B, N+1, m).
+    """
+    n_steps = _simulate._grid(t_end, dt)
+    V = np.atleast_1d(np.asarray(speed, float))
+    B = V.size
+    for v in V:
+        check_speed(v)
+    scale = {"left": _as_array(left_scale, B, "left_scale"),
+             "right": _as_array(right_scale, B, "right_scale")}
+    m = len(model.inputs)
+    N1 = n_steps + 1
+    tN = n_steps * dt
+    if out is not None:                              # a zeroed work array to reuse
+        if out.shape != (B, m, N1) or not out.flags.c_contiguous:
+            raise ValueError(f"out must be a C-contiguous zero array of shape {(B, m, N1)}")
+        s_w = out
+    else:
+        s_w = np.zeros((B, m, N1))                   # wheel-major memory
+    s = s_w.transpose(0, 2, 1)                       # (B, N1, m) view
+    written = []        # flat indices set in s_w (to clear a reused work array)
+    windows = []        # (road, input, k_lo, k_hi): where s may be non-zero
+    ev_parts = []       # knots off the grid: (road, input, tau, v_left, v_right)
+    grid_jumps = []     # steps on grid times: (road, input, g)
+    for j, a, side, prof in _tracks(model, left, right, profile):
+        c = scale["right" if side == "right" else "left"]
+        # heights at grid times, only inside each component's window
+        _fill_track(s_w, j, prof.components, V, c, a, x_start, lead_time, dt, N1, windows,
+                    written)
+        # knots of this wheel: breakpoints and steps, heights from the template (one-sided)
+        X, hl, hr = _knot_template(prof)
+        if X.size == 0:
+            continue
+        tau = lead_time + (X[None, :] + a - x_start) / V[:, None]            # (B, nX)
+        g = np.round(tau / dt)
+        snapped = np.abs(tau - g * dt) < SNAP
+        jump = hr != hl
+        # steps on a grid time: the value there is the right limit already; record them
+        bb, xx = np.nonzero(snapped & jump[None, :] & (g >= 1) & (g <= n_steps))
+        if bb.size:
+            gg = g[bb, xx].astype(int)
+            xg = x_start + V[bb] * (gg * dt - lead_time) - a
+            dj = (prof.height(xg, side="right") - prof.height(xg, side="left")) * c[bb]
+            grid_jumps.append((bb, np.full(bb.size, j), gg, dj))
+        bb, xx = np.nonzero(~snapped & (tau > 0) & (tau < tN))
+        if bb.size:
+            ev_parts.append((bb, np.full(bb.size, j), tau[bb, xx], hl[xx] * c[bb],
+                             hr[xx] * c[bb]))
+    road = _assemble_events(s, dt, ev_parts, grid_jumps)
+    road.windows = tuple(np.concatenate([w[i] for w in windows]) if windows else
+                         np.zeros(0, int) for i in range(4))
+    road._written = (s_w, written)
+    return road
+
+
+def clear_road(road: GridRoad):
+    """Zero what :func:`road_batch` wrote into its ``out`` array, so it can be reused."""
+    s_w, written = road._written
+    flat = s_w.reshape(-1)
+    for idx in written:
+        flat[idx] = 0.0
+
+
+def _assemble_events(s, dt, ev_parts, grid_jumps):
+    """GridRoad from grid samples plus off-grid knots (one-sided values) and grid steps."""
+    B, N1, m = s.shape
+    N = N1 - 1
+    def cat(parts, i, dtype=float):
+        return (np.concatenate([p[i] for p in parts]).astype(dtype) if parts
+                else np.zeros(0, dtype))
+    jb, jj, jg, jd = (cat(grid_jumps, 0, int), cat(grid_jumps, 1, int),
+                      cat(grid_jumps, 2, int), cat(grid_jumps, 3))
+    keep = jd != 0
+    jb, jj, jg, jd = jb[keep], jj[keep], jg[keep], jd[keep]
+    eb, ej, tau, vl, vr = (cat(ev_parts, 0, int), cat(ev_parts, 1, int), cat(ev_parts, 2),
+                           cat(ev_parts, 3), cat(ev_parts, 4))
+    # left limit at a grid time = right limit − the step there
+    jkey = (jb * N1 + jg) * m + jj
+    order = np.argsort(jkey)
+    jkey, jd_sorted = jkey[order], jd[order]
+
+    def left_at(b, k, j):
+        v = s[b, k, j].copy()
+        if jkey.size:
+            q = (b * N1 + k) * m + j
+            pos = np.clip(np.searchsorted(jkey, q), 0, jkey.size - 1)
+            hit = jkey[pos] == q
+            v[hit] -= jd_sorted[pos[hit]]
+        return v
+
+    rdot_end = (left_at(np.repeat(np.arange(B), m), np.full(B * m, N),
+                        np.tile(np.arange(m), B)) - s[:, N - 1].reshape(-1)).reshape(B, m) / dt
+    events = {"road": [jb], "k": [jg - 1], "input": [jj], "h": [np.zeros(jb.size)],
+              "dslope": [np.zeros(jb.size)], "djump": [jd]}
+    if tau.size:
+        k = np.floor(tau / dt + 1e-9).astype(int)
+        order = np.lexsort((tau, k, ej, eb))
+        eb, ej, tau, vl, vr, k = (a[order] for a in (eb, ej, tau, vl, vr, k))
+        grp = (eb * m + ej) * N1 + k
+        first = np.r_[True, grp[1:] != grp[:-1]]
+        last = np.r_[grp[1:] != grp[:-1], True]
+        # previous knot: the grid time t_k (right value) or the previous event's right side
+        t_prev = np.where(first, k * dt, np.r_[0.0, tau[:-1]])
+        v_prev = np.where(first, s[eb, k, ej], np.r_[0.0, vr[:-1]])
+        t_next = np.where(last, (k + 1) * dt, np.r_[tau[1:], 0.0])
+        v_next = np.where(last, left_at(eb, k + 1, ej), np.r_[vl[1:], 0.0])
+        before = (vl - v_prev) / (tau - t_prev)
+        after = (v_next - vr) / (t_next - tau)
+        events["road"].append(eb)
+        events["k"].append(k)
+        events["input"].append(ej)
+        events["h"].append((k + 1) * dt - tau)
+        events["dslope"].append(after - before)
+        events["djump"].append(vr - vl)
+        # the slope just before t_N when the last interval holds knots
+        lastN = last & (k == N - 1)
+        rdot_end[eb[lastN], ej[lastN]] = after[lastN]
+    ev = {key: np.concatenate(v) for key, v in events.items()}
+    return GridRoad(s, dt, rdot_end, ev)
+
+
+def grid_road_knots(road: GridRoad, b: int, inputs: Sequence[str]) -> pd.DataFrame:
+    """The knots DataFrame (for :func:`bumplib.simulate`) of case ``b`` of a GridRoad.
+
+    For checking a batch against the reference simulator: the same piecewise-linear road,
+    with a knot at every grid time and at every event of any input (repeated at steps).
+    """
+    Knots = _simulate.Knots
+    s, dt, N = road.s[b], road.dt, road.n_steps
+    ev = road.events
+    sel = ev["road"] == b
+    k, j, h, dsl, djp = (ev[key][sel] for key in ("k", "input", "h", "dslope", "djump"))
+    tk = np.arange(N + 1) * dt
+    left = s.copy()
+    on = h == 0
+    np.add.at(left, (k[on] + 1, j[on]), -djp[on])
+    per_input = []
+    for col in range(s.shape[1]):
+        ts, vs = [tk], [s[:, col]]
+        g = np.unique(k[on & (j == col)] + 1)
+        ts.insert(0, tk[g])            # left values first at a repeated time
+        vs.insert(0, left[g, col])
+        mine = ~on & (j == col)
+        for ki in np.unique(k[mine]):
+            here = mine & (k == ki)
+            tau = (ki + 1) * dt - h[here]
+            o = np.argsort(tau)
+            tau, d_e, j_e, h_e = tau[o], dsl[here][o], djp[here][o], h[here][o]
+            slope = (left[ki + 1, col] - s[ki, col] - np.sum(d_e * h_e) - np.sum(j_e)) / dt
+            v, t0 = s[ki, col], ki * dt
+            for te, de, je in zip(tau, d_e, j_e):
+                v = v + slope * (te - t0)
+                ts.insert(0, [te])
+                vs.insert(0, [v])
+                if je:
+                    v = v + je
+                    ts.append([te])
+                    vs.append([v])
+                slope, t0 = slope + de, te
+        t_c = np.concatenate([np.atleast_1d(np.asarray(a, float)) for a in ts])
+        v_c = np.concatenate([np.atleast_1d(np.asarray(a, float)) for a in vs])
+        o = np.argsort(t_c, kind="stable")
+        per_input.append(Knots(t_c[o], v_c[o]))
+    T = np.unique(np.concatenate([kn.t for kn in per_input]))
+    pair = np.zeros(T.size, bool)
+    for kn in per_input:
+        dup = kn.t[1:][kn.t[1:] == kn.t[:-1]]
+        pair |= np.isin(T, dup)
+    right = np.column_stack([kn.right(T)[0][:, 0] for kn in per_input])
+    lft = np.column_stack([kn.left(T)[0][:, 0] for kn in per_input])
+    t_all = np.concatenate([T, T[pair]])
+    v_all = np.concatenate([right, lft[pair]])
+    first = np.concatenate([np.zeros(T.size, bool), np.ones(pair.sum(), bool)])
+    o = np.lexsort((~first, t_all))
+    return pd.DataFrame(v_all[o], index=pd.Index(t_all[o], name="t"), columns=list(inputs))
+
+
+# --------------------------------------------------------------------------------------------
+# batched simulation
+
+def _columns(model, outputs):
+    cols = list(outputs)
+    allowed = _simulate.column_names(model)
+    unknown = [c for c in cols if c not in allowed]
+    if unknown:
+        raise KeyError(f"unknown output(s) {unknown}; available: {allowed}")
+    if not cols:
+        raise ValueError("ask for at least one output column")
+    return cols
+
+
+def simulate_roads(model, road: GridRoad, outputs: Sequence[str], x0=None,
+                   out=None) -> np.ndarray:
+    """Chosen columns for every road of a batch: array (B, N+1, p), t_k = k dt.
+
+    Same numbers as ``bl.simulate(model, knots_b, …, outputs=outputs)`` for each road (to
+    rounding); nothing but the requested columns is ever stored.  ``x0`` (2n,) or (B, 2n):
+    initial ``[q, q̇]`` (default rest at equilibrium).
+    """
+    cols = _columns(model, outputs)
+    plan = _simulate._plan(model, road.dt, cols)
+    return scan_outputs(plan, road, _z0(plan, road, x0, len(model.coordinates)), out=out)
+
+
+def _z0(plan, road, x0, n):
+    if x0 is None:
+        return None
+    x0 = np.array(np.broadcast_to(np.asarray(x0, float), (max(road.s.shape[0], plan.Mb), 2 * n)))
+    E = plan.B[:, :n, :]                 # first block of B is E = M⁻¹ B_rdot
+    s0 = road.s[:, 0]
+    x0[:, n:] -= np.einsum("bnm,bm->bn", np.broadcast_to(E, (x0.shape[0],) + E.shape[1:]),
+                           np.broadcast_to(s0, (x0.shape[0], s0.shape[1])))
+    G2 = np.broadcast_to(plan.G2, (x0.shape[0],) + plan.G2.shape[1:])
+    return x0 - np.einsum("bnm,bm->bn", G2, np.broadcast_to(s0, (x0.shape[0], s0.shape[1])))
+
+
+def model_stack(system, param_sets: Sequence[Mapping[str, float]], outputs=None):
+    """Numeric matrices of one symbolic system for many parameter sets (stacked arrays).
+
+    Returns a dict with M, C, K, B_r, B_rdot (B, n, ·) and ``outputs``: name -> rows dict
+    of stacked arrays, plus coordinates and inputs — what :func:`plan_stack` needs.  One
+    call of the cached lambdified function per set; no LinearModel objects are built.
+    """
+    from .numeric import OUTPUT_GROUPS, _lambdified, check_parameters
+
+    fn = _lambdified(system)
+    names = [s.name for s in system.parameters]
+    param_sets = list(param_sets)
+    if not param_sets:
+        raise ValueError("no parameter sets")
+    check_parameters(system, param_sets[0])          # names, kinds: once, in full
+    table = np.array([[float(p[n]) for n in names] for p in param_sets])
+    kinds = {s.name: k for s, k in system.parameter_kinds.items()}
+    bad = ~np.isfinite(table)
+    for i, n in enumerate(names):
+        if kinds.get(n) in ("mass", "inertia"):
+            bad[:, i] |= table[:, i] <= 0
+        elif kinds.get(n) in ("stiffness", "damping"):
+            bad[:, i] |= table[:, i] < 0
+    if bad.any():
+        r, i = np.argwhere(bad)[0]
+        check_parameters(system, param_sets[r])      # raises the precise message
+        raise ValueError(f"parameter {names[i]!r} = {table[r, i]} of set {r} is invalid")
+    Ms, Cs, Ks, Brs, Brds, outs = [], [], [], [], [], []
+    for vals in table:
+        M, C, K, B_r, B_rdot, _G, out_rows, _pos = fn(list(vals))
+        Ms.append(M)
+        Cs.append(C)
+        Ks.append(K)
+        Brs.append(B_r)
+        Brds.append(B_rdot)
+        outs.append(out_rows)
+    n, m = len(system.coordinate_names), len(system.input_names)
+    st = lambda L, shape: np.asarray(L, float).reshape((len(L),) + shape)  # noqa: E731
+    stack = {"M": st(Ms, (n, n)), "C": st(Cs, (n, n)), "K": st(Ks, (n, n)),
+             "B_r": st(Brs, (n, m)), "B_rdot": st(Brds, (n, m)),
+             "coordinates": list(system.coordinate_names), "inputs": list(system.input_names)}
+    sizes = {"q": n, "q_dot": n, "q_ddot": n, "r": m, "r_dot": m}
+    wanted = None if outputs is None else set(outputs)
+    stack["outputs"] = {
+        name: {g: np.asarray([np.asarray(o[i][gi], float).reshape(-1) for o in outs])
+               .reshape(len(outs), sizes[g]) for gi, g in enumerate(OUTPUT_GROUPS)}
+        for i, name in enumerate(system.outputs) if wanted is None or name in wanted}
+    return stack
+
+
+def plan_stack(stack, dt: float, columns: Sequence[str], block: int | None = None) -> ScanPlan:
+    """One :class:`~bumplib.simulate.ScanPlan` for a stack of models (see model_stack)."""
+    import scipy.linalg as sla
+
+    M, C, K, B_r, B_rdot = (stack[k] for k in ("M", "C", "K", "B_r", "B_rdot"))
+    Bm, n, m = B_r.shape
+    try:
+        np.linalg.cholesky(M)                        # validation only
+    except np.linalg.LinAlgError:
+        raise ValueError("a mass matrix of the stack is not positive definite") from None
+
+    def Minv(Y):
+        return np.linalg.solve(M, Y)
+
+    E = Minv(B_rdot)
+    MK, MC = Minv(K), Minv(C)
+    A = np.zeros((Bm, 2 * n, 2 * n))
+    A[:, :n, n:] = np.eye(n)
+    A[:, n:, :n] = -MK
+    A[:, n:, n:] = -MC
+    Bs = np.concatenate([E, Minv(B_r - C @ E)], axis=1)
+    ns = 2 * n
+    Z = np.zeros((Bm, ns + 2 * m, ns + 2 * m))
+    Z[:, :ns, :ns] = A * dt
+    Z[:, :ns, ns:ns + m] = Bs * dt
+    Z[:, ns:ns + m, ns + m:] = np.eye(m)
+    with blas_threads(1):                            # many small matrices
+        F = sla.expm(Z)
+    Phi, G1, G2 = F[:, :ns, :ns], F[:, :ns, ns:ns + m], F[:, :ns, ns + m:]
+    # rows of every requested column, stacked
+    In, Im = np.eye(n), np.eye(m)
+    groups = {
+        "q": (np.broadcast_to(np.hstack([In, np.zeros((n, n))]), (Bm, n, 2 * n)),
+              np.zeros((Bm, n, m)), np.zeros((Bm, n, m))),
+        "q_dot": (np.broadcast_to(np.hstack([np.zeros((n, n)), In]), (Bm, n, 2 * n)), E,
+                  np.zeros((Bm, n, m))),
+        "q_ddot": (np.concatenate([-MK, -MC], axis=2), Minv(B_r - C @ E), E),
+        "r": (np.zeros((Bm, m, 2 * n)), np.broadcast_to(Im, (Bm, m, m)),
+              np.zeros((Bm, m, m))),
+        "r_dot": (np.zeros((Bm, m, 2 * n)), np.zeros((Bm, m, m)),
+                  np.broadcast_to(Im, (Bm, m, m))),
+    }
+    coords, inputs = stack["coordinates"], stack["inputs"]
+    p = len(columns)
+    Cy, Dy, Dd = np.zeros((Bm, p, 2 * n)), np.zeros((Bm, p, m)), np.zeros((Bm, p, m))
+    for c, col in enumerate(columns):
+        if col in coords:
+            g, i = "q", coords.index(col)
+        elif col.endswith("_ddot") and col[:-5] in coords:
+            g, i = "q_ddot", coords.index(col[:-5])
+        elif col.endswith("_dot") and col[:-4] in coords:
+            g, i = "q_dot", coords.index(col[:-4])
+        elif col in inputs:
+            g, i = "r", inputs.index(col)
+        elif col in stack["outputs"]:
+            rows = stack["outputs"][col]
+            for k, target in enumerate((Cy, Dy, Dd)):
+                target[:, c] = sum(np.einsum("bi,bik->bk", rows[gg], groups[gg][k])
+                                   for gg in rows)
+            continue
+        else:
+            raise KeyError(f"unknown output {col!r}")
+        Cy[:, c], Dy[:, c], Dd[:, c] = (a[:, i] for a in groups[g])
+    return ScanPlan(A, Bs, Phi, G1, G2, Cy, Dy, Dd, dt,
+                    block or _simulate.default_block(p))
+
+
+def simulate_models(plan: ScanPlan, road: GridRoad, x0=None) -> np.ndarray:
+    """Columns (B, N+1, p) for the B models of a stacked plan driven by one road."""
+    if road.s.shape[0] != 1:
+        raise ValueError("simulate_models takes ONE road (a GridRoad of batch size 1)")
+    n = plan.ns // 2
+    return scan_outputs(plan, road, _z0(plan, road, x0, n))
+
+
+# --------------------------------------------------------------------------------------------
+# reducers: (B, N+1) time series of one column -> (B,) metric
+
+def _peak(y, t):
+    return np.max(np.abs(y), axis=1)
+
+
+def _rms(y, t):
+    return np.sqrt(np.mean(y ** 2, axis=1))
+
+
+def die_out_time(fraction: float = 0.05) -> Callable:
+    """Reducer: the last time (s) |y| exceeds ``fraction`` of its peak (NaN if never)."""
+    def reduce(y, t):
+        a = np.abs(y)
+        over = a > fraction * a.max(axis=1, keepdims=True)
+        last = y.shape[1] - 1 - np.argmax(over[:, ::-1], axis=1)
+        out = t[last].astype(float)
+        out[~over.any(axis=1)] = np.nan
+        return out
+    reduce.__name__ = f"die_out_{fraction:g}"
+    return reduce
+
+
+def _a_w(weighting):
+    def reduce(y, t):
+        from . import comfort
+        return np.array([comfort.rms(pd.Series(row, index=t), weighting=weighting)
+                         for row in y])
+    return reduce
+
+
+REDUCERS = {
+    "peak": _peak,                                  # max |y| over the run
+    "max": lambda y, t: y.max(axis=1),
+    "min": lambda y, t: y.min(axis=1),
+    "rms": _rms,                                    # unweighted rms over the run
+    "die_out": die_out_time(0.05),                  # last time |y| > 5 % of its peak (s)
+    "a_w": _a_w("Wk"),                              # ISO 2631-1 Wk-weighted rms (m/s²)
+    "a_w_Wd": _a_w("Wd"),
+}
+
+
+def _reducers(reducer) -> dict:
+    if reducer is None:
+        return {}
+    if isinstance(reducer, str) or callable(reducer):
+        reducer = [reducer]
+    if isinstance(reducer, Mapping):
+        items = list(reducer.items())
+    else:
+        items = [(r if isinstance(r, str) else getattr(r, "__name__", "metric"), r)
+                 for r in reducer]
+    out = {}
+    for name, r in items:
+        if isinstance(r, str):
+            if r not in REDUCERS:
+                raise ValueError(f"unknown reducer {r!r}; use one of {sorted(REDUCERS)} or "
+                                 "a function f(y (B, N+1), t (N+1,)) -> (B,)")
+            r = REDUCERS[r]
+        if not callable(r):
+            raise TypeError(f"reducer {name!r} is not callable")
+        out[name] = r
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# the sweep
+
+ROAD_COLUMNS = ("speed", "left_scale", "right_scale", "scale")
+
+
+class _Progress:
+    """A one-line progress report on stderr, only once a run has taken ``after`` seconds."""
+
+    def __init__(self, total: int, label: str = "sweep", after: float = 3.0,
+                 enabled: bool | None = None, stream=None):
+        self.total, self.label, self.after = total, label, after
+        self.enabled = enabled
+        self.t0 = time.perf_counter()
+        self.last = 0.0
+        self.shown = False
+        self.stream = stream or sys.stderr
+
+    def update(self, done: int):
+        if self.enabled is False:
+            return
+        now = time.perf_counter() - self.t0
+        if (self.enabled or now >= self.after) and (now - self.last >= 1.0 or done == self.total):
+            rate = done / now if now > 0 else 0.0
+            left = (self.total - done) / rate if rate > 0 else float("nan")
+            self.stream.write(f"\r{self.label}: {done}/{self.total} cases, {now:.1f} s, "
+                              f"~{left:.0f} s left ")
+            self.stream.flush()
+            self.last, self.shown = now, True
+
+    def close(self):
+        if self.shown:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def _cases_frame(cases) -> pd.DataFrame:
+    if isinstance(cases, pd.DataFrame):
+        df = cases.reset_index(drop=True)
+    elif isinstance(cases, Mapping):
+        df = pd.DataFrame({k: np.atleast_1d(v) for k, v in cases.items()})
+    else:
+        df = pd.DataFrame(list(cases))
+    if len(df) == 0:
+        raise ValueError("no cases to sweep")
+    return df
+
+
+def grid(**columns) -> pd.DataFrame:
+    """All combinations of the given values: ``grid(speed=[5, 10], K_1L=[1e4, 2e4])``."""
+    names = list(columns)
+    mesh = np.meshgrid(*[np.atleast_1d(columns[k]) for k in names], indexing="ij")
+    return pd.DataFrame({k: v.reshape(-1) for k, v in zip(names, mesh)})
+
+
+class _Job:
+    """Everything a chunk of cases needs (kept in a module global for forked workers)."""
+
+    def __init__(self, **kw):
+        self.__dict__.update(kw)
+
+
+_JOB: _Job | None = None
+
+
+def _run_chunk(i0: int, i1: int) -> pd.DataFrame:
+    with blas_threads(1):      # many small products: threads only add overhead
+        return _run_chunk_1(i0, i1)
+
+
+def _run_chunk_1(i0: int, i1: int) -> pd.DataFrame:
+    job = _JOB
+    cases = job.cases.iloc[i0:i1]
+    t = np.arange(job.n_steps + 1) * job.dt
+    if job.param_cols:
+        Y = _chunk_params(job, cases)
+    else:
+        Y = _chunk_roads(job, cases)
+    return _reduce(job, cases, Y, t)
+
+
+def _road_args(job, cases):
+    B = len(cases)
+    col = lambda name, default: (cases[name].to_numpy(float) if name in cases  # noqa: E731
+                                 else np.full(B, default))
+    both = col("scale", 1.0)
+    return dict(speed=col("speed", np.nan), left_scale=col("left_scale", 1.0) * both,
+                right_scale=col("right_scale", 1.0) * both)
+
+
+def _chunk_roads(job, cases):
+    if job.road is not None:       # one fixed road for every case: nothing to batch
+        road = job.road
+        return np.repeat(simulate_roads(job.model, road, job.outputs, job.x0), len(cases), 0)
+    args = _road_args(job, cases)
+    if np.isnan(args["speed"]).any():
+        raise ValueError("cases need a 'speed' column (m/s) to drive the road layout, or "
+                         "pass road=<knots DataFrame> for one fixed road")
+    B, m, N1 = len(cases), len(job.model.inputs), job.n_steps + 1
+    bufs = job.__dict__.setdefault("buffers", {})
+    if bufs.get("s") is None or bufs["s"].shape[0] < B:
+        bufs["s"] = np.zeros((B, m, N1))
+    road = road_batch(job.model, job.left, job.right, profile=job.profile, t_end=job.t_end,
+                      dt=job.dt, x_start=job.x_start, lead_time=job.lead_time,
+                      out=bufs["s"][:B], **args)
+    plan = _simulate._plan(job.model, job.dt, job.outputs)
+    shape = (B, -(-N1 // plan.L), plan.L * plan.p)
+    if bufs.get("y") is None or bufs["y"].shape != shape:
+        bufs["y"] = np.empty(shape)
+    Y = simulate_roads(job.model, road, job.outputs, job.x0, out=bufs["y"])
+    clear_road(road)
+    return Y
+
+
+def _chunk_params(job, cases):
+    base = dict(job.base_params)
+    psets = [{**base, **{k: float(v) for k, v in row.items()}}
+             for row in cases[job.param_cols].to_dict("records")]
+    stack = model_stack(job.system, psets, job.outputs)
+    plan = plan_stack(stack, job.dt, job.outputs, block=32)
+    road_cols = [c for c in ROAD_COLUMNS if c in cases]
+    if job.road is not None and not road_cols:
+        road = _road_from_knots(job.model, job.road, job.n_steps, job.dt)
+        return simulate_models(plan, road, job.x0)
+    # one road per distinct road setting in the chunk
+    Y = np.empty((len(cases), job.n_steps + 1, len(job.outputs)))
+    keys = cases[road_cols].to_numpy(float) if road_cols else np.zeros((len(cases), 0))
+    uniq, inv = np.unique(keys, axis=0, return_inverse=True)
+    inv = inv.reshape(-1)
+    for u in range(len(uniq)):
+        idx = np.flatnonzero(inv == u)
+        args = _road_args(job, cases.iloc[idx[:1]])
+        road = road_batch(job.model, job.left, job.right, profile=job.profile,
+                          t_end=job.t_end, dt=job.dt, x_start=job.x_start,
+                          lead_time=job.lead_time, **args)
+        sub = _subplan(plan, idx)
+        Y[idx] = simulate_models(sub, road, job.x0)
+    return Y
+
+
+def _subplan(plan, idx):
+    if len(idx) == plan.Mb:
+        return plan
+    return ScanPlan(plan.A[idx], plan.B[idx], plan.Phi[idx], plan.G1[idx], plan.G2[idx],
+                    plan.Cy[idx], plan.Dy[idx], plan.Dd[idx], plan.dt, plan.L)
+
+
+def _road_from_knots(model, knots, n_steps, dt):
+    kdf = _simulate._as_knots(model, knots)
+    kn = _simulate.Knots(kdf.index.to_numpy(float), kdf.to_numpy(float))
+    return _simulate.grid_road(kn, n_steps, dt)
+
+
+def _reduce(job, cases, Y, t):
+    out = cases.reset_index(drop=True).copy()
+    if not job.reducers:            # long format: one row per case and time
+        B, N1, p = Y.shape
+        long = out.loc[np.repeat(np.arange(B), N1)].reset_index(drop=True)
+        long.insert(len(long.columns), "t", np.tile(t, B))
+        for c, name in enumerate(job.outputs):
+            long[name] = Y[:, :, c].reshape(-1)
+        return long
+    for c, name in enumerate(job.outputs):
+        for rname, fn in job.reducers.items():     # per column: (B, N+1) strided views
+            out[f"{name}_{rname}"] = np.asarray(fn(Y[:, :, c], t), float).reshape(len(cases))
+    return out
+
+
+def _worker_init():
+    set_blas_threads(1)
+
+
+def _available_cores() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:
+        return os.cpu_count() or 1
+
+
+def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
+          dt: float = 1e-3, left: Profile | None = None, right: Profile | None = None,
+          profile: Profile | None = None, road: pd.DataFrame | None = None,
+          system=None, x0=None, x_start: float = 0.0, lead_time: float = 0.0,
+          chunk: int | None = None, workers: int | None = None,
+          progress: bool | None = None) -> pd.DataFrame:
+    """Simulate many cases of one model and reduce each run to a few numbers.
+
+    Parameters
+    ----------
+    model : LinearModel
+        The vehicle (for parameter sweeps: the base vehicle; its ``params`` are the
+        defaults of every case).
+    cases : DataFrame, dict of arrays or list of dicts, one row per case.  Columns:
+        ``speed`` (m/s) with ``left``/``right``/``profile`` road layouts; ``left_scale``,
+        ``right_scale``, ``scale`` (height factors, default 1); any other column is a model
+        parameter (SI) and needs ``system`` (the symbolic system the model came from, e.g.
+        ``bl.models.viet_dung_2025.system()``).  :func:`grid` builds full factorials.
+    outputs : column names as in :func:`bumplib.simulate` (e.g. ``["Z_ddot", "Z_a_ddot"]``);
+        only these are computed and kept.
+    reducer : name, function, list or dict of them; names: ``peak`` (max |y|), ``max``,
+        ``min``, ``rms``, ``die_out`` (last time |y| > 5 % of its peak, s), ``a_w`` (ISO
+        2631-1 Wk-weighted rms, m/s²), ``a_w_Wd``; a function takes ``y`` (B, N+1) and
+        ``t`` (N+1,) and returns (B,).  ``None`` returns the time series in long format
+        (one row per case and time step; large).
+    t_end, dt : s.  road : a knots DataFrame used for every case instead of a layout.
+    x0 : initial [q, q̇] (2n,), default rest.  x_start, lead_time : as in ``wheel_inputs``.
+    chunk : cases simulated together (memory holds one chunk of time series:
+        chunk × (N+1) × len(outputs) floats); default 64 roads or 32 parameter sets.
+    workers : processes (each with one BLAS thread); default: all cores when the first
+        chunk says the sweep would take more than about a second, else this process.
+    progress : show a progress line (default: only when the sweep runs longer than 3 s).
+
+    Returns
+    -------
+    DataFrame, one row per case: the case's columns, then ``<output>_<reducer>`` columns.
+
+    Unlike :func:`bumplib.simulate`, a sweep does not warn about wheel lift: add the
+    dynamic tyre-force outputs with the ``min`` reducer and compare them with the static
+    loads (``model.outputs[name].static``) if the cases may lift a wheel.
+
+    Large studies: see the module docstring for running pieces of ``cases`` on a Dask
+    cluster.
+    """
+    global _JOB
+    df = _cases_frame(cases)
+    n_steps = _simulate._grid(t_end, dt)
+    outputs = _columns(model, outputs)
+    reducers = _reducers(reducer)
+    param_cols = [c for c in df.columns if c not in ROAD_COLUMNS]
+    base_params = {}
+    if param_cols:
+        if system is None:
+            raise ValueError(f"columns {param_cols} are not road settings {ROAD_COLUMNS}, so "
+                             "they must be model parameters: pass system=<the symbolic "
+                             "system of the model>, e.g. bl.models.quarter_car.system()")
+        names = [s.name for s in system.parameters]
+        unknown = [c for c in param_cols if c not in names]
+        if unknown:
+            raise ValueError(f"case columns {unknown} are neither road settings "
+                             f"{ROAD_COLUMNS} nor parameters of {system.name!r} ({names})")
+        if model.params is None:
+            raise ValueError("the model has no params to take the defaults from; build it "
+                             "with from_system/build(params)")
+        base_params = dict(model.params)
+    if road is None and left is None and right is None and profile is None:
+        raise ValueError("give a road layout (left=/right=/profile= Profiles with a 'speed' "
+                         "column in cases) or one fixed road=<knots DataFrame>")
+    if road is not None and any(c in df for c in ROAD_COLUMNS):
+        raise ValueError("road= is one fixed road; cases cannot also set speed/scales")
+    chunk = int(chunk or (32 if param_cols else 64))
+    _JOB = _Job(model=model, cases=df, outputs=outputs, reducers=reducers, t_end=t_end,
+                dt=dt, n_steps=n_steps, left=left, right=right, profile=profile, road=road,
+                system=system, base_params=base_params, param_cols=param_cols, x0=x0,
+                x_start=x_start, lead_time=lead_time)
+    bounds = [(i, min(i + chunk, len(df))) for i in range(0, len(df), chunk)]
+    bar = _Progress(len(df), enabled=progress)
+    try:
+        t0 = time.perf_counter()
+        parts = [_run_chunk(*bounds[0])]
+        bar.update(bounds[0][1])
+        rest = bounds[1:]
+        est = (time.perf_counter() - t0) * len(rest)
+        cores = _available_cores()
+        if workers is None:
+            workers = cores if (est > 0.5 and cores > 1) else 1
+        workers = max(1, min(int(workers), len(rest) or 1))
+        if workers > 1 and rest and _fork_ok():
+            import multiprocessing as mp
+
+            with mp.get_context("fork").Pool(workers, initializer=_worker_init) as pool:
+                done = bounds[0][1]
+                for (i0, i1), part in zip(rest, pool.imap(_star_chunk, rest)):
+                    parts.append(part)
+                    done += i1 - i0
+                    bar.update(done)
+        else:
+            for i0, i1 in rest:
+                parts.append(_run_chunk(i0, i1))
+                bar.update(i1)
+    finally:
+        bar.close()
+        _JOB = None
+    return pd.concat(parts, ignore_index=True)
+
+
+def _star_chunk(bounds):
+    return _run_chunk(*bounds)
+
+
+def _fork_ok() -> bool:
+    import multiprocessing as mp
+    return "fork" in mp.get_all_start_methods()

@@ -1,0 +1,359 @@
+"""Fast paths of the simulator and the sweep API against the reference loop (issue 5).
+
+Every fast path must match the plain first-order-hold loop (``simulate_reference``) to 1e-10
+relative (per column, relative to the column's largest value), including rectangular bumps
+(steps -> damper impulses), knots between grid points and steps at grid points.  No timing
+assertions here: the speed is measured by ``benchmarks/simulate.py``.
+"""
+import importlib
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import bumplib as bl
+
+S = importlib.import_module("bumplib.simulate")
+SW = importlib.import_module("bumplib.sweeps")
+
+RTOL = 1e-10
+
+
+def close(a, b, rtol=RTOL):
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    assert a.shape == b.shape
+    scale = np.maximum(np.abs(b).max(axis=0), 1e-300)
+    err = (np.abs(a - b).max(axis=0) / scale).max()
+    assert err <= rtol, f"relative error {err:.3g} > {rtol:g}"
+
+
+@pytest.fixture(scope="module")
+def qc():
+    return bl.models.quarter_car.build(bl.load_params("quarter_car"))
+
+
+def full_car():
+    """8-DoF car + seat (Viet Dung 2025 Tab. 1 values) written directly in numpy."""
+    Mb, Jx, Jy, ma, mu = 1650.0, 600.0, 3000.0, 100.0, 45.0
+    ks, cs, kt, ct, ka, ca = 18e3, 1500.0, 220e3, 800.0, 1200.0, 2500.0
+    a1, a2, b1, b2, rx, ry = 1.3, 1.5, 0.92, 0.94, 0.65, 0.3
+    n = 8
+    K, C = np.zeros((n, n)), np.zeros((n, n))
+    for w, (x, y) in enumerate([(-a1, -b1), (-a1, b2), (a2, -b1), (a2, b2)]):
+        g = np.zeros(n)
+        g[[0, 1, 2, 3 + w]] = [1, x, y, -1]
+        K += ks * np.outer(g, g)
+        C += cs * np.outer(g, g)
+        K[3 + w, 3 + w] += kt
+        C[3 + w, 3 + w] += ct
+    g = np.zeros(n)
+    g[[0, 1, 2, 7]] = [-1, rx, ry, 1]
+    K += ka * np.outer(g, g)
+    C += ca * np.outer(g, g)
+    B_r, B_rd = np.zeros((n, 4)), np.zeros((n, 4))
+    for w in range(4):
+        B_r[3 + w, w], B_rd[3 + w, w] = kt, ct
+    model = bl.LinearModel(
+        np.diag([Mb, Jy, Jx, mu, mu, mu, mu, ma]), C, K, B_r, B_rd,
+        ["Z", "theta", "phi", "Z_1L", "Z_1R", "Z_2L", "Z_2R", "Z_a"],
+        ["q_1L", "q_1R", "q_2L", "q_2R"],
+        input_positions={"q_1L": (0.0, "left"), "q_1R": (0.0, "right"),
+                         "q_2L": (2.8, "left"), "q_2R": (2.8, "right")})
+    model.add_output("tyre_1L", q=-kt * np.eye(n)[3], q_dot=-ct * np.eye(n)[3],
+                     r=kt * np.eye(4)[0], r_dot=ct * np.eye(4)[0])
+    return model
+
+
+@pytest.fixture(scope="module")
+def car():
+    return full_car()
+
+
+# --------------------------------------------------------------------------------------------
+# the blocked scan itself
+
+@pytest.mark.parametrize("shape", [(6, 6), (3, 6, 6)])
+def test_linear_scan_matches_loop(shape):
+    rng = np.random.default_rng(0)
+    F = rng.normal(size=shape)
+    F /= 1.05 * np.abs(np.linalg.eigvals(F)).max(axis=-1)[..., None, None]   # stable
+    w = rng.normal(size=(3, 777, 6))
+    x0 = rng.normal(size=(3, 6))
+    X = S.linear_scan(F, w, x0)
+    ref = np.empty_like(X)
+    ref[:, 0] = x0
+    Fb = np.broadcast_to(F, (3, 6, 6))
+    for k in range(777):
+        ref[:, k + 1] = np.einsum("bij,bj->bi", Fb, ref[:, k]) + w[:, k]
+    close(X.reshape(-1, 6), ref.reshape(-1, 6))
+
+
+def test_recursion_equals_reference_loop():
+    rng = np.random.default_rng(1)
+    Phi = np.eye(4) + 0.01 * rng.normal(size=(4, 4))
+    u = rng.normal(size=(3000, 4))
+    close(S.recursion(Phi, u, np.ones(4)), S.recursion_reference(Phi, u, np.ones(4)))
+
+
+# --------------------------------------------------------------------------------------------
+# bl.simulate (fast) against the reference loop
+
+def compare(model, knots, t_end, dt=1e-3, outputs=None, x0=None):
+    with np.errstate(all="ignore"):
+        fast = bl.simulate(model, knots, t_end=t_end, dt=dt, outputs=outputs, x0=x0,
+                           check_tyres=False)
+        ref = S.simulate_reference(model, knots, t_end=t_end, dt=dt, outputs=outputs, x0=x0,
+                                   check_tyres=False)
+    assert list(fast.columns) == list(ref.columns)
+    np.testing.assert_array_equal(fast.index, ref.index)
+    close(fast, ref)
+    return fast
+
+
+def test_rectangle_bump_between_grid_points(qc):
+    road = bl.roads.rectangle(0.05, 0.3, x0=1.0003)          # steps off the grid
+    knots = bl.roads.wheel_inputs(qc, profile=road, speed=7.1234, t_end=2.0)
+    res = compare(qc, knots, 2.0)
+    compare(qc, knots, 2.0, outputs=["z_u_dot", "tyre_force"])
+    # the damper impulse: the wheel velocity jumps at the step, the state does not spike
+    assert res["z_u_dot"].abs().max() > 0.1
+
+
+def test_steps_on_grid_and_sparse_knots(qc):
+    knots = pd.DataFrame({"r": [0.0, 0.0, 0.05, 0.05, 0.02, 0.0, 0.0, -0.01]},
+                         index=[0.0, 0.1, 0.1, 0.5, 0.7777, 1.2, 1.30035, 1.30035])
+    compare(qc, knots, 2.0)
+    compare(qc, knots, 2.0, dt=2e-3, outputs=["z_s_ddot", "r"])
+    compare(qc, knots, 2.0, dt=5e-3, x0=[0.01, -0.02, 0.3, 0.1])
+
+
+def test_knots_starting_late_and_ending_early(qc):
+    knots = pd.DataFrame({"r": [0.0, 0.01, 0.01, 0.05]}, index=[0.3, 0.3, 0.6000005, 0.9])
+    compare(qc, knots, 1.5)
+    compare(qc, knots, 1.5, dt=5e-3)
+
+
+def test_full_car_trapezoids_and_half_sines(car):
+    left = bl.roads.trapezoid(0.1, 0.8, 0.4, initial_step=0.02, x0=3.1)
+    right = bl.roads.half_sine(0.15, 2.0, x0=5.3) + bl.roads.rectangle(0.05, 0.5, x0=9.0)
+    knots = bl.roads.wheel_inputs(car, left, right, speed=6.789, t_end=3.0)
+    compare(car, knots, 3.0)
+    compare(car, knots, 3.0, outputs=["Z_ddot", "Z_a_ddot", "phi", "tyre_1L"])
+
+
+# --------------------------------------------------------------------------------------------
+# batches of roads
+
+def scaled_layout(c_left, c_right):
+    left = bl.roads.trapezoid(0.1 * c_left, 0.8, 0.4, initial_step=0.02 * c_left, x0=3.0) + \
+        bl.roads.rectangle(0.06 * c_left, 0.5, x0=8.0)
+    right = bl.roads.trapezoid(0.15 * c_right, 0.8, 0.4, initial_step=0.02 * c_right,
+                               x0=4.5)
+    return left, right
+
+
+def test_road_batch_equals_wheel_inputs_for_piecewise_linear_roads(car):
+    speeds = np.array([30 / 3.6, 7.1234, 9.87654])
+    cl, cr = np.array([1.0, 0.7, 1.2]), np.array([1.0, 1.1, 0.5])
+    left, right = scaled_layout(1.0, 1.0)
+    road = SW.road_batch(car, left, right, speed=speeds, left_scale=cl, right_scale=cr,
+                         t_end=3.0)
+    outs = ["Z_ddot", "Z_a_ddot", "q_1L", "q_2R", "tyre_1L"]
+    Y = SW.simulate_roads(car, road, outs)
+    assert Y.shape == (3, 3001, len(outs))
+    for b in range(3):
+        knots = bl.roads.wheel_inputs(car, *scaled_layout(cl[b], cr[b]), speed=speeds[b],
+                                      t_end=3.0)
+        ref = S.simulate_reference(car, knots, t_end=3.0, outputs=outs, check_tyres=False)
+        close(Y[b], ref)
+
+
+def test_road_batch_half_sines_exact_for_its_own_knots(car):
+    vd_left = bl.roads.sequence(bl.roads.half_sine(0.1, 2.0).components[0].shape,
+                                [10.0, 22.0])
+    vd_right = bl.roads.sequence(bl.roads.half_sine(0.15, 2.0).components[0].shape,
+                                 [15.0, 27.0])
+    speeds = np.array([30 / 3.6, 8.1, 9.3])
+    road = SW.road_batch(car, vd_left, vd_right, speed=speeds, right_scale=[1, 0.5, 1.3],
+                         t_end=5.0)
+    outs = ["Z_ddot", "Z_a_ddot"]
+    Y = SW.simulate_roads(car, road, outs)
+    for b in range(3):
+        own = SW.grid_road_knots(road, b, car.inputs)
+        close(Y[b], S.simulate_reference(car, own, t_end=5.0, outputs=outs))
+        # wheel_inputs also puts knots on the other wheels' breakpoints: O(dt²) apart
+        right = bl.roads.sequence(
+            bl.roads.half_sine(0.15 * [1, 0.5, 1.3][b], 2.0).components[0].shape,
+            [15.0, 27.0])
+        knots = bl.roads.wheel_inputs(car, vd_left, right, speed=speeds[b], t_end=5.0)
+        close(Y[b], S.simulate_reference(car, knots, t_end=5.0, outputs=outs), rtol=1e-4)
+
+
+def test_simulate_roads_with_initial_state(car):
+    left, right = scaled_layout(1.0, 1.0)
+    road = SW.road_batch(car, left, right, speed=[7.0, 8.0], t_end=2.0)
+    x0 = np.random.default_rng(3).normal(size=16) * 1e-2
+    Y = SW.simulate_roads(car, road, ["Z", "Z_dot", "Z_a_ddot"], x0=x0)
+    for b, V in enumerate([7.0, 8.0]):
+        knots = bl.roads.wheel_inputs(car, left, right, speed=V, t_end=2.0)
+        ref = S.simulate_reference(car, knots, t_end=2.0, outputs=["Z", "Z_dot", "Z_a_ddot"],
+                                   x0=x0)
+        close(Y[b], ref)
+
+
+# --------------------------------------------------------------------------------------------
+# batches of parameter sets
+
+def test_parameter_batch_matches_each_model(qc):
+    system = bl.models.quarter_car.system()
+    p0 = bl.load_params("quarter_car")
+    rng = np.random.default_rng(4)
+    psets = [p0.replace(k_s=p0["k_s"] * f1, c_t=p0["c_t"] * f2)
+             for f1, f2 in rng.uniform(0.5, 1.5, (4, 2))]
+    knots = bl.roads.wheel_inputs(qc, profile=bl.roads.rectangle(0.05, 0.3, x0=1.0003),
+                                  speed=7.1234, t_end=2.0)
+    road = SW._road_from_knots(qc, knots, 2000, 1e-3)
+    outs = ["z_s_ddot", "tyre_force", "suspension_deflection"]
+    plan = SW.plan_stack(SW.model_stack(system, psets, outs), 1e-3, outs)
+    Y = SW.simulate_models(plan, road)
+    for b, p in enumerate(psets):
+        ref = S.simulate_reference(bl.models.quarter_car.build(p), knots, t_end=2.0,
+                                   outputs=outs, check_tyres=False)
+        close(Y[b], ref)
+
+
+# --------------------------------------------------------------------------------------------
+# the sweep API
+
+def test_sweep_roads_tidy_frame_equals_single_runs(car):
+    left, right = scaled_layout(1.0, 1.0)
+    cases = pd.DataFrame({"speed": [6.0, 7.5, 9.0], "left_scale": [1.0, 0.8, 1.1]})
+    res = bl.sweep(car, cases, outputs=["Z_ddot", "Z_a_ddot"],
+                   reducer=["peak", "rms", "die_out"], t_end=3.0, left=left, right=right,
+                   workers=1, progress=False)
+    assert list(res.columns) == ["speed", "left_scale", "Z_ddot_peak", "Z_ddot_rms",
+                                 "Z_ddot_die_out", "Z_a_ddot_peak", "Z_a_ddot_rms",
+                                 "Z_a_ddot_die_out"]
+    for i, row in cases.iterrows():
+        knots = bl.roads.wheel_inputs(car, *scaled_layout(row.left_scale, 1.0),
+                                      speed=row.speed, t_end=3.0)
+        one = bl.simulate(car, knots, t_end=3.0, outputs=["Z_ddot"])["Z_ddot"]
+        assert res.loc[i, "Z_ddot_peak"] == pytest.approx(one.abs().max(), rel=1e-10)
+        assert res.loc[i, "Z_ddot_rms"] == pytest.approx(np.sqrt((one**2).mean()), rel=1e-10)
+        late = one.index[one.abs() > 0.05 * one.abs().max()][-1]
+        assert res.loc[i, "Z_ddot_die_out"] == pytest.approx(late)
+
+
+def test_sweep_parameters_and_grid(qc):
+    cases = SW.grid(k_s=[15e3, 25e3], c_s=[1000.0, 2000.0])
+    knots = bl.roads.wheel_inputs(qc, profile=bl.roads.half_sine(0.05, 1.0, x0=0.5),
+                                  speed=5.0, t_end=2.0)
+    res = bl.sweep(qc, cases, outputs=["z_s_ddot"], reducer={"peak": "peak",
+                                                             "p2p": lambda y, t: np.ptp(y, 1)},
+                   t_end=2.0, road=knots, system=bl.models.quarter_car.system(), workers=1,
+                   chunk=3)
+    assert len(res) == 4 and list(res.columns[-2:]) == ["z_s_ddot_peak", "z_s_ddot_p2p"]
+    p0 = bl.load_params("quarter_car")
+    for _, row in res.iterrows():
+        m = bl.models.quarter_car.build(p0.replace(k_s=row.k_s, c_s=row.c_s))
+        one = bl.simulate(m, knots, t_end=2.0, outputs=["z_s_ddot"])["z_s_ddot"]
+        assert row.z_s_ddot_peak == pytest.approx(one.abs().max(), rel=1e-10)
+        assert row.z_s_ddot_p2p == pytest.approx(np.ptp(one), rel=1e-10)
+
+
+def test_sweep_speeds_and_parameters_together(qc):
+    cases = pd.DataFrame({"speed": [4.0, 4.0, 6.0], "k_s": [15e3, 25e3, 25e3]})
+    prof = bl.roads.trapezoid(0.05, 0.3, 0.2, x0=0.7)
+    res = bl.sweep(qc, cases, outputs=["z_s"], reducer="max", t_end=2.0, profile=prof,
+                   system=bl.models.quarter_car.system(), workers=1)
+    p0 = bl.load_params("quarter_car")
+    for _, row in res.iterrows():
+        m = bl.models.quarter_car.build(p0.replace(k_s=row.k_s))
+        knots = bl.roads.wheel_inputs(m, profile=prof, speed=row.speed, t_end=2.0)
+        one = bl.simulate(m, knots, t_end=2.0, outputs=["z_s"])["z_s"]
+        assert row.z_s_max == pytest.approx(one.max(), rel=1e-10)
+
+
+def test_sweep_in_processes_equals_in_process(car):
+    left, right = scaled_layout(1.0, 1.0)
+    cases = pd.DataFrame({"speed": np.linspace(5, 10, 9)})
+    kw = dict(outputs=["Z_a_ddot"], t_end=2.0, left=left, right=right, chunk=2)
+    one = bl.sweep(car, cases, workers=1, **kw)
+    two = bl.sweep(car, cases, workers=2, **kw)
+    pd.testing.assert_frame_equal(one, two, rtol=1e-12)
+
+
+def test_sweep_long_format_without_reducer(qc):
+    res = bl.sweep(qc, {"speed": [5.0, 6.0]}, outputs=["z_s"], reducer=None, t_end=1.0,
+                   profile=bl.roads.half_sine(0.05, 1.0, x0=0.2))
+    assert list(res.columns) == ["speed", "t", "z_s"] and len(res) == 2 * 1001
+
+
+def test_sweep_errors_say_what_to_do(qc, car):
+    prof = bl.roads.half_sine(0.05, 1.0)
+    with pytest.raises(ValueError, match="system="):
+        bl.sweep(qc, {"speed": [5.0], "k_s": [1e4]}, outputs=["z_s"], t_end=1.0,
+                 profile=prof)
+    with pytest.raises(ValueError, match="neither road settings"):
+        bl.sweep(qc, {"speed": [5.0], "k_x": [1e4]}, outputs=["z_s"], t_end=1.0,
+                 profile=prof, system=bl.models.quarter_car.system())
+    with pytest.raises(KeyError, match="unknown output"):
+        bl.sweep(qc, {"speed": [5.0]}, outputs=["nope"], t_end=1.0, profile=prof)
+    with pytest.raises(ValueError, match="unknown reducer"):
+        bl.sweep(qc, {"speed": [5.0]}, outputs=["z_s"], reducer="median", t_end=1.0,
+                 profile=prof)
+    with pytest.raises(ValueError, match="road layout"):
+        bl.sweep(qc, {"speed": [5.0]}, outputs=["z_s"], t_end=1.0)
+    with pytest.raises(ValueError, match="km/h"):
+        SW.road_batch(car, prof, prof, speed=[30.0, 100.0], t_end=1.0)
+
+
+def test_blas_thread_control_restores():
+    before = S.set_blas_threads(1)
+    S.set_blas_threads(before[0] if before else 1)
+    with SW.blas_threads(1):
+        pass
+    after = S.set_blas_threads(before[0] if before else 1)
+    assert after == before or not before
+
+
+def test_fast_path_still_warns_on_wheel_lift(qc):
+    knots = bl.roads.wheel_inputs(qc, profile=bl.roads.rectangle(0.05, 0.3, x0=1.0003),
+                                  speed=7.1234, t_end=2.0)
+    with pytest.warns(bl.WheelLiftWarning, match="tensile"):
+        bl.simulate(qc, knots, t_end=2.0, outputs=["z_s"])
+
+
+def test_random_knots_with_steps_on_and_off_the_grid(qc):
+    rng = np.random.default_rng(5)
+    done = 0
+    while done < 10:
+        n = int(rng.integers(1, 15))
+        t = np.sort(np.round(rng.uniform(0, 1.2, n), int(rng.integers(2, 6))))
+        t = np.sort(np.r_[t, rng.choice(t, size=min(2, n), replace=False)] if n > 2 else t)
+        same = t[1:] == t[:-1]
+        if np.any(same[1:] & same[:-1]):
+            continue
+        knots = pd.DataFrame({"r": rng.normal(size=t.size) * 0.02}, index=t)
+        for dt in (1e-3, 2.5e-4, 3e-3):
+            compare(qc, knots, 0.999 if dt == 3e-3 else 1.0, dt=dt)
+        done += 1
+
+
+def test_step_a_rounding_error_off_the_grid_is_an_impulse(qc):
+    # 31 * 1e-4 = 0.0031000000000000003: the step at 0.0031 s is put on that grid time
+    knots = pd.DataFrame({"r": [0.0, 0.0, 0.05, 0.05]}, index=[0.0, 0.0031, 0.0031, 0.02])
+    res = compare(qc, knots, 0.05, dt=1e-4)
+    jump = res["z_u_dot"].loc[0.0031000000000000003] - res["z_u_dot"].iloc[30]
+    m_u, c_t = bl.load_params("quarter_car")["m_u"], bl.load_params("quarter_car")["c_t"]
+    assert jump == pytest.approx(c_t * 0.05 / m_u, rel=1e-6)   # damper impulse c_t Δr / m_u
+
+
+def test_a_w_reducer_equals_comfort_rms(qc):
+    prof = bl.roads.half_sine(0.05, 1.0, x0=1.0)
+    res = bl.sweep(qc, {"speed": [5.0]}, outputs=["z_s_ddot"], reducer="a_w", t_end=5.0,
+                   profile=prof)
+    knots = bl.roads.wheel_inputs(qc, profile=prof, speed=5.0, t_end=5.0)
+    one = bl.simulate(qc, knots, t_end=5.0, outputs=["z_s_ddot"])["z_s_ddot"]
+    assert res.loc[0, "z_s_ddot_a_w"] == pytest.approx(bl.comfort.rms(one, weighting="Wk"),
+                                                       rel=1e-9)
