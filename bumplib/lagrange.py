@@ -23,9 +23,19 @@ from typing import Iterable, Mapping, Sequence
 import numpy as np
 import pandas as pd
 import sympy as sm
-from sympy.physics.mechanics import dynamicsymbols
+t = sm.Symbol("t")  # the time symbol, the same as sympy.physics.mechanics.dynamicsymbols._t
 
-t = dynamicsymbols._t  # the time symbol every dynamicsymbol depends on
+
+def dynamicsymbols(names: str, level: int = 0):
+    """Functions of time ``z(t)``, as :func:`sympy.physics.mechanics.dynamicsymbols` makes them.
+
+    The same objects (``Function(name)(t)`` with ``t = Symbol("t")``), without importing
+    ``sympy.physics`` (which costs 0.2 s because it loads the unit system).
+    """
+    fs = sm.symbols(names, cls=sm.Function)
+    if isinstance(fs, (tuple, list)):
+        return type(fs)(f(t).diff(t, level) if level else f(t) for f in fs)
+    return fs(t).diff(t, level) if level else fs(t)
 
 #: kinds of parameter; numeric models check each value against its kind
 PARAMETER_KINDS = ("mass", "inertia", "stiffness", "damping", "length", "other")
@@ -212,8 +222,48 @@ class LagrangianSystem:
         return names.index(key)
 
     # -- linear matrices -------------------------------------------------------------------
+    def _quadratic_matrices(self):
+        """M, C, K, B_r, B_rdot as Hessians of T, V, D when they are quadratic forms.
+
+        For T = ½ q̇ᵀ M q̇, V = ½ [q; r]ᵀ (…) [q; r] and D = ½ [q̇; ṙ]ᵀ (…) [q̇; ṙ] with
+        constant coefficients, the Euler-Lagrange equations are exactly
+        M q̈ + C q̇ + K q = B_r r + B_rdot ṙ with M = ∂²T/∂q̇², K = ∂²V/∂q², B_r = −∂²V/∂q∂r,
+        C = ∂²D/∂q̇², B_rdot = −∂²D/∂q̇∂ṙ — far cheaper than expanding the equations.
+        Returns None when the energies are not of that form (the caller then collects the
+        full equations, and reports what is not linear).
+        """
+        ps = self.plain_symbols
+        q, qd, r, rd = ps["q"], ps["q_dot"], ps["r"], ps["r_dot"]
+        T, V, D = (self.to_plain(e) for e in (self.T, self.V, self.D))
+        state = set().union(*ps.values())
+        if (T.free_symbols & (state - set(qd)) or V.free_symbols & (state - set(q) - set(r))
+                or D.free_symbols & (state - set(qd) - set(rd))):
+            return None
+        if any(isinstance(a, sm.Derivative) or a == t
+               for e in (T, V, D) for a in sm.preorder_traversal(e)):
+            return None
+
+        n, m = len(q), len(r)
+        H_T, H_V, H_D = (hessian_of_quadratic_form(e, xs) for e, xs in
+                         ((T, qd), (V, [*q, *r]), (D, [*qd, *rd])))
+        if H_T is None or H_V is None or H_D is None:
+            return None                               # not quadratic forms: full path
+        M = H_T
+        K, C = H_V[:n, :n], H_D[:n, :n]
+        B_r = -H_V[:n, n:] if m else sm.zeros(n, 0)
+        B_rdot = -H_D[:n, n:] if m else sm.zeros(n, 0)
+        return M, C, K, B_r, B_rdot
+
     @cached_property
     def _matrices(self) -> LinearMatrices:
+        ps = self.plain_symbols
+        quick = self._quadratic_matrices()
+        if quick is not None:
+            return LinearMatrices(*quick, self._gravity_vector())
+        return self._collected_matrices()
+
+    def _collected_matrices(self) -> LinearMatrices:
+        """The matrices by collecting coefficients of the full Euler-Lagrange equations."""
         ps = self.plain_symbols
         E = sm.Matrix(self._plain_equations)
         n, m = len(ps["q"]), len(ps["r"])
@@ -243,12 +293,16 @@ class LagrangianSystem:
                         "measure coordinates from equilibrium)")
                 raise NotLinearError(f"equation of {self.coordinate_names[i]} contains {what}"
                                      f": {e}")
-        # generalised gravity force, constant for linear kinematics
+        return LinearMatrices(M, C, K, B_r, B_rdot, self._gravity_vector())
+
+    def _gravity_vector(self) -> sm.Matrix:
+        """Generalised gravity force G = −∂V_gravity/∂q, constant for linear kinematics."""
+        ps = self.plain_symbols
         Vg = self.to_plain(self.V_gravity)
         G = sm.Matrix([-sm.expand(Vg.diff(qi)) for qi in ps["q"]])
-        if any(g.free_symbols & allvars for g in G):
+        if any(g.free_symbols & set().union(*ps.values()) for g in G):
             raise NotLinearError("V_gravity is not linear in the coordinates")
-        return LinearMatrices(M, C, K, B_r, B_rdot, G)
+        return G
 
     def matrices(self) -> LinearMatrices:
         """``M, C, K, B_r, B_rdot, G`` of ``M q̈ + C q̇ + K q = B_r r + B_rdot ṙ + G``.
@@ -311,6 +365,42 @@ class LagrangianSystem:
 
     def _term_vars(self):
         return [*self.qdd, *self.qd, *self.coordinates, *self.rd, *self.inputs]
+
+
+def hessian_of_quadratic_form(expr, xs):
+    """Symmetric H with ``expr = ½ xᵀ H x`` if ``expr`` is a quadratic form in ``xs``, else None.
+
+    Reads the coefficients off the expanded expression term by term (much faster than
+    differentiating twice); any term of another degree in ``xs`` (a constant, a linear
+    preload, a cubic spring) gives None.
+    """
+    index = {x: i for i, x in enumerate(xs)}
+    n = len(xs)
+    H = [[sm.S.Zero] * n for _ in range(n)]
+    for term in sm.Add.make_args(sm.expand(expr)):
+        if term == 0:
+            continue
+        coeff, found = [], []
+        for factor in sm.Mul.make_args(term):
+            base, power = factor.as_base_exp()
+            if base in index:
+                if not power.is_Integer:
+                    return None
+                found += [index[base]] * int(power)
+            elif factor.free_symbols & set(xs):
+                return None
+            else:
+                coeff.append(factor)
+        if len(found) != 2:
+            return None
+        c = sm.Mul(*coeff)
+        i, j = found
+        if i == j:
+            H[i][i] += 2 * c
+        else:
+            H[i][j] += c
+            H[j][i] += c
+    return sm.Matrix(H)
 
 
 def normal_form(eq, inertia_term) -> sm.Expr:

@@ -193,3 +193,15 @@ def test_unknown_coordinate_is_a_clear_error():
     sym = bl.models.quarter_car.system()
     with pytest.raises(KeyError, match="coordinates are"):
         sym.equation("theta")
+
+
+@pytest.mark.parametrize("name", [m for m in bl.models.available()
+                                  if m != "atepor_2020"])  # atepor: nonlinear by design
+def test_hessian_matrices_equal_collected_euler_lagrange(name):
+    """The fast path (Hessians of T, V, D) gives the same matrices as the full equations."""
+    sym = getattr(bl.models, name).system()
+    quick = sym._quadratic_matrices()
+    assert quick is not None, f"{name}: energies are not recognised as quadratic forms"
+    full = sym._collected_matrices()
+    for a, b, label in zip(quick, full, ("M", "C", "K", "B_r", "B_rdot")):
+        assert sm.expand(a - b) == sm.zeros(*a.shape), (name, label)
