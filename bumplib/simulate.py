@@ -218,7 +218,8 @@ def simulate(model, road, t_end: float, dt: float = 1e-3, x0=None, outputs=None,
     DataFrame indexed by t (s): ``<q>``, ``<q>_dot``, ``<q>_ddot`` for every coordinate,
     the road inputs, and named outputs.  One-sided values at a step are the values just
     after it.  A :class:`WheelLiftWarning` names the wheel and time when a tyre force would
-    become tensile.
+    become tensile; the same events are in ``result.attrs["wheel_lift"]`` (a list of dicts:
+    wheel, t_first_s, min_total_force_N, static_force_N) for tables.
     """
     n_steps = _grid(t_end, dt)
     knots_df = _as_knots(model, road)
@@ -279,20 +280,32 @@ def _fast_result(model, disc, knots, n_steps, tk, xs0, outputs, check_tyres):
         X = scan_outputs(_plan(model, disc.dt, None), road, z0[None])[0]
         Cy, Dy, Dd = output_rows(model, need, disc.E)
         Y = X @ Cy.T + road.s[0] @ Dy.T + road.rdot()[0] @ Dd.T
-    for wheel, oname in tyres.items():
-        _check_tyre(model, wheel, oname, Y[:, need.index(oname)], tk)
-    return pd.DataFrame(Y[:, :len(cols)], index=pd.Index(tk, name="t"), columns=cols)
+    lifts = [_check_tyre(model, wheel, oname, Y[:, need.index(oname)], tk)
+             for wheel, oname in tyres.items()]
+    res = pd.DataFrame(Y[:, :len(cols)], index=pd.Index(tk, name="t"), columns=cols)
+    res.attrs["wheel_lift"] = [ev for ev in lifts if ev]
+    return res
 
 
 def _check_tyre(model, wheel, oname, force, tk, stacklevel=4):
-    total = model.outputs[oname].static + force
-    if total.min() < 0:
-        i = int(np.argmax(total < 0))
-        warnings.warn(
-            f"{model.name}: tyre force at {wheel} becomes tensile at t = {tk[i]:.3f} s "
-            f"(minimum total {total.min():.0f} N, static {model.outputs[oname].static:.0f}"
-            " N): the wheel leaves the road and the linear result is not physical "
-            "there", WheelLiftWarning, stacklevel=stacklevel)
+    """Warn when the total tyre force (static + dynamic) becomes tensile; return the event.
+
+    The event (also kept in the result's ``attrs["wheel_lift"]``, so a notebook can show it
+    as a table) is ``{"wheel", "t_first_s", "min_total_force_N", "static_force_N"}``, or
+    None when the tyre stays loaded.
+    """
+    static = model.outputs[oname].static
+    total = static + force
+    if total.min() >= 0:
+        return None
+    i = int(np.argmax(total < 0))
+    warnings.warn(
+        f"{model.name}: tyre force at {wheel} becomes tensile at t = {tk[i]:.3f} s "
+        f"(minimum total {total.min():.0f} N, static {static:.0f}"
+        " N): the wheel leaves the road and the linear result is not physical "
+        "there", WheelLiftWarning, stacklevel=stacklevel)
+    return {"wheel": wheel, "t_first_s": float(tk[i]), "min_total_force_N": float(total.min()),
+            "static_force_N": float(static)}
 
 
 _DISC_CACHE: dict = {}
@@ -333,22 +346,18 @@ def _assemble(model, disc, knots, tk, X, outputs, check_tyres):
     groups = {"q": q, "q_dot": qd, "q_ddot": qdd, "r": r, "r_dot": rdot}
     for name, out in model.outputs.items():
         cols[name] = sum(groups[g] @ row for g, row in out.rows.items())
+    lifts = []
     if check_tyres and model.gravity is not None:
-        for wheel, oname in model.tyre_forces.items():
-            total = model.outputs[oname].static + cols[oname]
-            if total.min() < 0:
-                i = int(np.argmax(total < 0))
-                warnings.warn(
-                    f"{model.name}: tyre force at {wheel} becomes tensile at t = {tk[i]:.3f} s "
-                    f"(minimum total {total.min():.0f} N, static {model.outputs[oname].static:.0f}"
-                    " N): the wheel leaves the road and the linear result is not physical "
-                    "there", WheelLiftWarning, stacklevel=3)
+        lifts = [_check_tyre(model, wheel, oname, cols[oname], tk, stacklevel=5)
+                 for wheel, oname in model.tyre_forces.items()]
     if outputs is not None:
         unknown = [c for c in outputs if c not in cols]
         if unknown:
             raise KeyError(f"unknown output(s) {unknown}; available: {list(cols)}")
         cols = {c: cols[c] for c in outputs}
-    return pd.DataFrame(cols, index=pd.Index(tk, name="t"))
+    res = pd.DataFrame(cols, index=pd.Index(tk, name="t"))
+    res.attrs["wheel_lift"] = [ev for ev in lifts if ev]
+    return res
 
 
 # --------------------------------------------------------------------------------------------

@@ -9,7 +9,7 @@ import scipy.linalg as sla
 from scipy.integrate import simpson, solve_ivp
 
 import bumplib as bl
-from bumplib.simulate import WheelLiftWarning
+from bumplib.simulate import WheelLiftWarning, simulate_reference
 
 
 @pytest.fixture(scope="module")
@@ -211,3 +211,15 @@ def test_nonlinear_path_matches_linear_for_a_linear_system(qc):
     non = bl.simulate(nl, knots, t_end=1.0, dt=1e-3)
     err = np.max(np.abs(lin["z_s"] - non["z_s"])) / np.max(np.abs(lin["z_s"]))
     assert err < 1e-6, err
+
+
+def test_wheel_lift_events_are_kept_in_attrs(qc):
+    road = bl.roads.rectangle(0.15, 0.5, x0=2.0)
+    knots = bl.roads.wheel_inputs(qc, profile=road, speed=8.0, t_end=1.5)
+    for run in (bl.simulate, simulate_reference):
+        with pytest.warns(WheelLiftWarning):
+            res = run(qc, knots, t_end=1.5)
+        (ev,) = res.attrs["wheel_lift"]
+        assert ev["wheel"] == "r" and ev["min_total_force_N"] < 0 < ev["static_force_N"]
+        total = ev["static_force_N"] + res["tyre_force"]
+        assert ev["t_first_s"] == pytest.approx(total.index[np.argmax(total.to_numpy() < 0)])
