@@ -60,62 +60,11 @@ def report(name, value, target, ok, unit="", note=""):
 
 # --------------------------------------------------------------------------------------------
 def workload():
-    """Model and road of the issue; falls back (with a message) if a piece is missing."""
-    try:
-        vd = bl.models.viet_dung_2025
-        model = vd.build(bl.load_params("viet_dung_2025"))
-        system = vd.system()
-        try:
-            prof = vd.road_profiles("semi-sine")
-            left, right = prof["left"], prof["right"]
-        except AttributeError:
-            left, right = _paper_bumps()
-        return model, system, left, right, "Viet Dung 2025 8-DoF + seat (Tab. 1)"
-    except Exception as exc:  # noqa: BLE001 - any failure: say so and go on
-        print(f"NOTE: bumplib.models.viet_dung_2025 is not usable ({type(exc).__name__}: "
-              f"{exc}); benchmarking a numpy-built 8-DoF stand-in instead", flush=True)
-        model = _stand_in()
-        left, right = _paper_bumps()
-        return model, None, left, right, "numpy 8-DoF stand-in (NOT the paper's model)"
-
-
-def _paper_bumps():
-    V = 30 / 3.6
-    left = bl.roads.sequence(bl.roads.half_sine(0.10, 2.0).components[0].shape,
-                             [V * (1.2 + 1.44 * k) for k in range(4)])
-    right = bl.roads.sequence(bl.roads.half_sine(0.15, 2.0).components[0].shape,
-                              [V * (1.8 + 1.44 * k) for k in range(4)])
-    return left, right
-
-
-def _stand_in():
-    """A Tab. 1-like full car + seat written directly in numpy (for the fallback only)."""
-    Mb, Jx, Jy, ma, mu = 1650.0, 600.0, 3000.0, 100.0, 45.0
-    ks, cs, kt, ct, ka, ca = 18e3, 1500.0, 220e3, 800.0, 1200.0, 2500.0
-    a1, a2, b1, b2, rx, ry = 1.3, 1.5, 0.92, 0.94, 0.65, 0.3
-    corners = [(-a1, -b1), (-a1, b2), (a2, -b1), (a2, b2)]     # Z_S = Z + x θ + y φ
-    n = 8
-    K, C = np.zeros((n, n)), np.zeros((n, n))
-    for w, (x, y) in enumerate(corners):
-        g = np.zeros(n)
-        g[:3] = [1, x, y]
-        g[3 + w] = -1
-        K += ks * np.outer(g, g)
-        C += cs * np.outer(g, g)
-        K[3 + w, 3 + w] += kt
-        C[3 + w, 3 + w] += ct
-    g = np.zeros(n)
-    g[[0, 1, 2, 7]] = [-1, rx, ry, 1]
-    K += ka * np.outer(g, g)
-    C += ca * np.outer(g, g)
-    B_r, B_rd = np.zeros((n, 4)), np.zeros((n, 4))
-    for w in range(4):
-        B_r[3 + w, w], B_rd[3 + w, w] = kt, ct
-    coords = ["Z", "theta", "phi", "Z_1L", "Z_1R", "Z_2L", "Z_2R", "Z_a"]
-    return bl.LinearModel(np.diag([Mb, Jy, Jx, mu, mu, mu, mu, ma]), C, K, B_r, B_rd,
-                          coords, ["q_1L", "q_1R", "q_2L", "q_2R"],
-                          input_positions={"q_1L": (0.0, "left"), "q_1R": (0.0, "right"),
-                                           "q_2L": (2.8, "left"), "q_2R": (2.8, "right")})
+    """Model and road of the issue: Viet Dung 2025 Tab. 1 car, four semi-sine bumps per side."""
+    vd = bl.models.viet_dung_2025
+    model = vd.build(bl.load_params("viet_dung_2025"))
+    prof = vd.road_profiles("semi-sine")                 # Eqs (9)-(10)
+    return model, vd.system(), prof["left"], prof["right"], "Viet Dung 2025 8-DoF + seat (Tab. 1)"
 
 
 # --------------------------------------------------------------------------------------------

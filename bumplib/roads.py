@@ -453,6 +453,22 @@ def iso8608(road_class: str = "A", length: float = 100.0, seed: int = 0,
 # --------------------------------------------------------------------------------------------
 # per-wheel time inputs
 
+def wheel_tracks(model, left=None, right=None, profile=None):
+    """``[(input, distance behind the front axle (m), side, Profile), ...]`` per model input.
+
+    Inputs on the ``left``/``right`` track read that profile, inputs without a side read
+    ``profile`` (or ``left``); a missing profile is a flat road.
+    """
+    positions = getattr(model, "input_positions", None) or {}
+    out = []
+    for name in list(getattr(model, "inputs", positions.keys())):
+        a, side = positions.get(name, (0.0, None))
+        prof = {"left": left, "right": right}.get(side, profile if profile is not None
+                                                  else left)
+        out.append((name, float(a), side, prof if prof is not None else flat()))
+    return out
+
+
 def wheel_inputs(model, left: Profile | None = None, right: Profile | None = None, *,
                  speed: float, t_end: float | None = None, dt: float = 1e-3,
                  profile: Profile | None = None, patch_length: float | None = None,
@@ -477,18 +493,8 @@ def wheel_inputs(model, left: Profile | None = None, right: Profile | None = Non
     V = check_speed(speed)
     if dt <= 0:
         raise ValueError(f"dt must be > 0 s, got {dt}")
-    positions = getattr(model, "input_positions", None) or {}
-    inputs = list(getattr(model, "inputs", positions.keys()))
-    tracks = {}
-    for name in inputs:
-        a, side = positions.get(name, (0.0, None))
-        if side == "left":
-            prof = left
-        elif side == "right":
-            prof = right
-        else:
-            prof = profile if profile is not None else left
-        tracks[name] = (float(a), prof if prof is not None else flat())
+    tracks = {name: (a, prof) for name, a, side, prof in wheel_tracks(model, left, right,
+                                                                       profile)}
     if t_end is None:
         last = max((p.extent[1] + a for a, p in tracks.values()), default=0.0)
         t_end = lead_time + max(last - x_start, 0.0) / V + 3.0

@@ -55,7 +55,7 @@ from typing import Callable, Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from .roads import Placed, Profile, check_speed, flat
+from .roads import Placed, Profile, check_speed, wheel_tracks
 
 _simulate = importlib.import_module("bumplib.simulate")   # bl.simulate is the function
 GridRoad, ScanPlan, scan_outputs = (_simulate.GridRoad, _simulate.ScanPlan,
@@ -71,18 +71,8 @@ set_blas_threads, blas_threads = _simulate.set_blas_threads, _simulate.blas_thre
 # batched road inputs on the grid
 
 def _tracks(model, left, right, profile):
-    positions = getattr(model, "input_positions", None) or {}
-    out = []
-    for j, name in enumerate(model.inputs):
-        a, side = positions.get(name, (0.0, None))
-        if side == "left":
-            prof = left
-        elif side == "right":
-            prof = right
-        else:
-            prof = profile if profile is not None else left
-        out.append((j, float(a), side, prof if prof is not None else flat()))
-    return out
+    return [(j, a, side, prof) for j, (_, a, side, prof) in
+            enumerate(wheel_tracks(model, left, right, profile))]
 
 
 def _as_array(x, B, name):
