@@ -167,20 +167,27 @@ def road_cases(n=1000, seed=1):
                          "right_scale": rng.uniform(0.5, 1.5, n)})
 
 
-def batch_roads(model, left, right, peak_sims):
-    cases = road_cases()
-    kw = dict(outputs=OUTPUTS, reducer="peak", t_end=T_END, dt=DT, left=left, right=right,
-              progress=False)
-    rates = {}
+def sweep_rates(name, run, n, peak_sims):
+    """Sims/s of ``run(workers)`` in one process and on all cores (best of 3 each)."""
+    rates, res = {}, None
     for label, workers in (("1 process", 1), ("all cores", sw._available_cores())):
         best = np.inf
         for _ in range(3):                  # best of 3 (shared machine)
             t = time.perf_counter()
-            res = bl.sweep(model, cases, workers=workers, **kw)
+            res = run(workers)
             best = min(best, time.perf_counter() - t)
-        rates[label] = len(cases) / best
-        report(f"roads x1000: sims/s ({label})", f"{rates[label]:.0f}", None, None, "sims/s",
+        rates[label] = n / best
+        report(f"{name}: sims/s ({label})", f"{rates[label]:.0f}", None, None, "sims/s",
                f"{rates[label] / peak_sims:.0%} of peak")
+    return rates, res
+
+
+def batch_roads(model, left, right, peak_sims):
+    cases = road_cases()
+    kw = dict(outputs=OUTPUTS, reducer="peak", t_end=T_END, dt=DT, left=left, right=right,
+              progress=False)
+    rates, res = sweep_rates("roads x1000", lambda w: bl.sweep(model, cases, workers=w, **kw),
+                             len(cases), peak_sims)
     assert len(res) == len(cases) and np.all(np.isfinite(res.filter(like="_peak")))
     frac = max(rates.values()) / peak_sims
     report("roads x1000: fraction of 2-core matmul peak", f"{frac:.0%}",
@@ -189,9 +196,6 @@ def batch_roads(model, left, right, peak_sims):
 
 
 def batch_params(model, system, knots, peak_sims):
-    if system is None:
-        report("params x1000", "skipped", None, None, "", "needs the symbolic model")
-        return
     rng = np.random.default_rng(2)
     n = 1000
     p0 = model.params
@@ -200,16 +204,8 @@ def batch_params(model, system, knots, peak_sims):
     cases = pd.DataFrame({k: p0[k] * rng.uniform(0.7, 1.3, n) for k in names})
     kw = dict(outputs=OUTPUTS, reducer="peak", t_end=T_END, dt=DT, road=knots, system=system,
               progress=False)
-    rates = {}
-    for label, workers in (("1 process", 1), ("all cores", sw._available_cores())):
-        best = np.inf
-        for _ in range(3):                  # best of 3 (shared machine)
-            t = time.perf_counter()
-            bl.sweep(model, cases, workers=workers, **kw)
-            best = min(best, time.perf_counter() - t)
-        rates[label] = n / best
-        report(f"params x1000: sims/s ({label})", f"{rates[label]:.0f}", None, None, "sims/s",
-               f"{rates[label] / peak_sims:.0%} of peak")
+    rates, _ = sweep_rates("params x1000", lambda w: bl.sweep(model, cases, workers=w, **kw),
+                           n, peak_sims)
     best = max(rates.values())
     report("params x1000: sims/s", f"{best:.0f}", f">= {TARGETS['params_sims_s']:.0f}",
            best >= TARGETS["params_sims_s"], "sims/s", f"{best / peak_sims:.0%} of peak")
