@@ -292,11 +292,15 @@ class NonlinearModel:
                 raise ValueError(f"{system.name}: the road velocity enters nonlinearly or "
                                  "through a state-dependent damper; road steps are undefined")
             args = [[*q, *qd], list(r), list(rd), system.parameters]
+            outs = [system.to_plain(e) for e in system.outputs.values()]
             fn = (sm.lambdify(args, Mq, cse=True), sm.lambdify(args, F, cse=True),
-                  sm.lambdify([system.parameters], J, cse=True))
+                  sm.lambdify([system.parameters], J, cse=True),
+                  sm.lambdify([[*q, *qd], list(r), list(rd), list(qdd), system.parameters],
+                              outs, cse=True))
             _CACHE[key] = (system, fn)
             hit = _CACHE[key]
-        self._Mfn, self._Ffn, self._Jfn = hit[1]
+        self._Mfn, self._Ffn, self._Jfn, self._outfn = hit[1]
+        self.output_names = list(system.outputs)
         self._vals = vals
         n = len(self.coordinates)
         self._n = n
@@ -309,6 +313,19 @@ class NonlinearModel:
         self._M0 = M0
         self.impulse_matrix = np.linalg.solve(M0, np.asarray(self._Jfn(vals), float)
                                               .reshape(n, m))
+
+    def evaluate_outputs(self, X, r, r_dot, q_ddot) -> dict:
+        """Named outputs (may be nonlinear) along a trajectory: arrays of shape (N,).
+
+        ``X`` (N, 2n) states [q, q̇]; ``r``, ``r_dot`` (N, m); ``q_ddot`` (N, n).
+        """
+        if not self.output_names:
+            return {}
+        N = X.shape[0]
+        vals = self._outfn(list(X.T), list(np.asarray(r).T), list(np.asarray(r_dot).T),
+                           list(np.asarray(q_ddot).T), self._vals)
+        return {name: np.broadcast_to(np.asarray(v, float), (N,)).copy()
+                for name, v in zip(self.output_names, vals)}
 
     def rhs(self, t, x, r, r_dot):
         """ẋ for x = [q, q̇] (shape (2n,)), road r and ṙ (shape (m,))."""

@@ -156,6 +156,22 @@ class Knots:
         slope[tq <= self.t[0]] = 0.0      # nothing before the first knot: flat
         return val, slope
 
+    def on_grid(self, tk):
+        """Road and road rate reported at output times tk (the first and last are the ends).
+
+        The value is the one just after tk.  The rate is the mean of the two one-sided
+        slopes (second-order for a sampled smooth road; at a kink the mean of both limits),
+        except at a step, where everything is reported just after it; the end points use
+        their only side.  Outputs that contain ṙ (q̈, damper and tyre forces) use this.
+        """
+        r, rdot_right = self.right(tk)
+        r_left, rdot_left = self.left(tk)
+        rdot = 0.5 * (rdot_left + rdot_right)
+        at_step = np.any(r_left != r, axis=1)
+        rdot[at_step] = rdot_right[at_step]
+        rdot[0], rdot[-1] = rdot_right[0], rdot_left[-1]
+        return r, rdot
+
 
 def forcing_terms(disc: Discretisation, knots: Knots, n_steps: int) -> np.ndarray:
     """``u_k`` with ``x_{k+1} = Φ x_k + u_k`` for every step, exact for piecewise-linear r."""
@@ -323,15 +339,7 @@ def _discretisation(model, dt) -> Discretisation:
 
 def _assemble(model, disc, knots, tk, X, outputs, check_tyres):
     n = len(model.coordinates)
-    r, rdot_right = knots.right(tk)
-    r_left, rdot_left = knots.left(tk)
-    # q̈ needs ṙ at the grid point: the mean of the two one-sided slopes (second-order for
-    # a sampled smooth road; at a kink it is the mean of both limits), except at a step,
-    # where everything is reported just after it.  The end points use their only side.
-    rdot = 0.5 * (rdot_left + rdot_right)
-    at_step = np.any(r_left != r, axis=1)
-    rdot[at_step] = rdot_right[at_step]
-    rdot[0], rdot[-1] = rdot_right[0], rdot_left[-1]
+    r, rdot = knots.on_grid(tk)
     q = X[:, :n]
     qd = X[:, n:] + r @ disc.E.T
     Minv = lambda Y: sla.cho_solve(model._chol, Y.T).T  # noqa: E731
@@ -1151,8 +1159,16 @@ def _simulate_nonlinear(model: NonlinearModel, knots: Knots, n_steps, dt, x0,
     tk = np.arange(n_steps + 1) * dt
     t_end = tk[-1]
     x = np.zeros(2 * n) if x0 is None else np.asarray(x0, float).reshape(2 * n).copy()
-    edges = np.unique(np.concatenate([[0.0], knots.t[(knots.t > 0) & (knots.t < t_end)],
-                                      [t_end]]))
+    # restart only where the road's slope changes or it steps (collinear knots need none)
+    inner = np.unique(knots.t[(knots.t > 0) & (knots.t < t_end)])
+    if inner.size:
+        v_l, s_l = knots.left(inner)
+        v_r, s_r = knots.right(inner)
+        scale = max(float(np.max(np.abs(knots.v))), 1e-300)
+        kink = np.any(np.abs(s_r - s_l) * dt > 1e-12 * scale, axis=1) | \
+            np.any(v_r != v_l, axis=1)
+        inner = inner[kink]
+    edges = np.unique(np.concatenate([[0.0], inner, [t_end]]))
     X = np.empty((tk.size, 2 * n))
     X[0] = x
     filled = 1
@@ -1172,7 +1188,7 @@ def _simulate_nonlinear(model: NonlinearModel, knots: Knots, n_steps, dt, x0,
             X[filled:filled + mask.sum()] = sol.y.T[-mask.sum():]
             filled += mask.sum()
         x = sol.y[:, -1].copy()
-    r, rdot = knots.right(tk)
+    r, rdot = knots.on_grid(tk)
     acc = np.array([model.rhs(tt, xx, rr, rd)[n:] for tt, xx, rr, rd in zip(tk, X, r, rdot)])
     cols = {}
     for i, name in enumerate(model.coordinates):
@@ -1181,4 +1197,5 @@ def _simulate_nonlinear(model: NonlinearModel, knots: Knots, n_steps, dt, x0,
         cols[name + "_ddot"] = acc[:, i]
     for j, name in enumerate(model.inputs):
         cols[name] = r[:, j]
+    cols.update(model.evaluate_outputs(X, r, rdot, acc))
     return pd.DataFrame(cols, index=pd.Index(tk, name="t"))

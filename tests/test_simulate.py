@@ -223,3 +223,14 @@ def test_wheel_lift_events_are_kept_in_attrs(qc):
         assert ev["wheel"] == "r" and ev["min_total_force_N"] < 0 < ev["static_force_N"]
         total = ev["static_force_N"] + res["tyre_force"]
         assert ev["t_first_s"] == pytest.approx(total.index[np.argmax(total.to_numpy() < 0)])
+
+
+def test_nonlinear_path_has_named_outputs_and_skips_collinear_knots(qc):
+    nl = bl.NonlinearModel(bl.models.quarter_car.system(), bl.load_params("quarter_car"))
+    road = bl.roads.trapezoid(0.03, 0.5, 1.0, x0=1.0)
+    knots = bl.roads.wheel_inputs(qc, profile=road, speed=5.0, t_end=1.5)
+    lin = bl.simulate(qc, knots, t_end=1.5)
+    non = bl.simulate(nl, knots, t_end=1.5)
+    for col in ("tyre_force", "suspension_deflection"):
+        err = np.max(np.abs(lin[col] - non[col])) / np.max(np.abs(lin[col]))
+        assert err < 1e-6, (col, err)
