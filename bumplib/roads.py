@@ -64,6 +64,9 @@ class Shape:
     kinks: tuple = ()
     jumps: dict = field(default_factory=dict)
     piecewise_linear: bool = False
+    #: (a0, a_sin, a_cos, wavenumber) when h(u) = a0 + a_sin sin(k u) + a_cos cos(k u) on
+    #: (0, length): lets batched roads evaluate the bump with few trigonometric calls
+    harmonic: tuple | None = None
 
     def at(self, x0: float) -> "Profile":
         """This shape placed with its start at road position ``x0`` (m)."""
@@ -204,7 +207,8 @@ def half_sine(height: float, length: float, x0: float = 0.0) -> Profile:
     Hh, L = _positive("height", height), _positive("length", length)
     k = math.pi / L
     s = Shape("half-sine", L, Hh, lambda u: Hh * np.sin(k * u), lambda u: Hh * k * np.cos(k * u),
-              lambda u: Hh / k * (1 - np.cos(k * u)), kinks=(0.0, L))
+              lambda u: Hh / k * (1 - np.cos(k * u)), kinks=(0.0, L),
+              harmonic=(0.0, Hh, 0.0, k))
     return s.at(x0)
 
 
@@ -214,7 +218,8 @@ def haversine(height: float, length: float, x0: float = 0.0) -> Profile:
     k = 2 * math.pi / L
     s = Shape("1-cos", L, Hh, lambda u: Hh / 2 * (1 - np.cos(k * u)),
               lambda u: Hh / 2 * k * np.sin(k * u),
-              lambda u: Hh / 2 * (u - np.sin(k * u) / k), kinks=(0.0, L))
+              lambda u: Hh / 2 * (u - np.sin(k * u) / k), kinks=(0.0, L),
+              harmonic=(Hh / 2, 0.0, -Hh / 2, k))
     return s.at(x0)
 
 

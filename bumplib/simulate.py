@@ -19,6 +19,7 @@ computes only the columns asked for, and folds the sub-steps into sparse exact c
 from __future__ import annotations
 
 import math
+import threading
 import warnings
 from functools import lru_cache
 
@@ -534,6 +535,64 @@ def output_rows(model, columns, E=None):
 
 
 # -- roads on the grid ------------------------------------------------------------------------
+class BlockRows:
+    """Road samples kept only in the blocks of L grid times where an input is non-zero.
+
+    Row r holds the samples s at t_k, k = block[r]·L … block[r]·L + L − 1, of input
+    ``input[r]`` of road ``road[r]`` (zero past t_N).  Rows are sorted by
+    (input, road, block), one row per key; ``bounds[j]:bounds[j+1]`` are input j's rows.
+    Batched roads over bumps are mostly flat, so this is what the blocked scan consumes.
+    """
+
+    def __init__(self, L, B, m, nb, road, input, block, X):
+        self.L, self.B, self.m, self.nb = int(L), int(B), int(m), int(nb)
+        self.road, self.input, self.block = (np.asarray(a, np.intp) for a in (road, input, block))
+        self.X = np.asarray(X, float).reshape(-1, self.L)
+        self.key = (self.input * B + self.road) * nb + self.block
+        if self.key.size > 1 and np.any(self.key[1:] <= self.key[:-1]):
+            raise ValueError("BlockRows must be sorted by (input, road, block), one row each")
+        self.bounds = np.searchsorted(self.input, np.arange(m + 1))
+
+    @classmethod
+    def merge(cls, L, B, m, nb, parts):
+        """Rows from pieces (road, input, block, X) in any order; repeated keys are summed."""
+        if not parts:
+            return cls(L, B, m, nb, [], [], [], np.zeros((0, L)))
+        road, inp, blk = (np.concatenate([p_[i] for p_ in parts]) for i in range(3))
+        X = np.concatenate([p_[3] for p_ in parts])
+        key = (inp * B + road) * nb + blk
+        step = np.diff(key)
+        if np.any(step < 0):            # not built in order (overlapping components)
+            order = np.argsort(key, kind="stable")
+            key, X = key[order], X[order]
+            step = np.diff(key)
+        first = np.r_[True, step != 0]
+        if not first.all():             # bumps sharing a block: add their rows
+            X = np.add.reduceat(X, np.flatnonzero(first), axis=0)
+            key = key[first]
+        blk, rest = key % nb, key // nb
+        return cls(L, B, m, nb, rest % B, rest // B, blk, X)
+
+    def values(self, b, k, j):
+        """s of road b, input j at grid index k (arrays of equal length)."""
+        b, k, j = (np.asarray(a, np.intp) for a in (b, k, j))
+        out = np.zeros(b.shape)
+        if self.key.size == 0 or b.size == 0:
+            return out
+        q = (j * self.B + b) * self.nb + k // self.L
+        pos = np.clip(np.searchsorted(self.key, q), 0, self.key.size - 1)
+        hit = self.key[pos] == q
+        out[hit] = self.X[pos[hit], k[hit] % self.L]
+        return out
+
+    def dense(self, shape):
+        """(B, N+1, m) samples."""
+        B, N1, m = shape
+        s_w = np.zeros((B, m, self.nb, self.L))
+        s_w[self.road, self.input, self.block] = self.X
+        return s_w.reshape(B, m, self.nb * self.L)[:, :, :N1].transpose(0, 2, 1)
+
+
 class GridRoad:
     """Piecewise-linear road(s) on the time grid: samples plus sparse kink/jump events.
 
@@ -548,11 +607,19 @@ class GridRoad:
         t_k+1 is an event of interval k with h = 0; kinks on the grid need no event.
     """
 
-    def __init__(self, s, dt, rdot_end=None, events=None, windows=None):
-        self.s = np.asarray(s, float)
-        if self.s.ndim == 2:
-            self.s = self.s[None]
-        B, N1, m = self.s.shape
+    def __init__(self, s, dt, rdot_end=None, events=None, windows=None, rows=None,
+                 shape=None):
+        if s is None:                       # samples given as block rows (see BlockRows)
+            if rows is None or shape is None:
+                raise ValueError("GridRoad needs samples s or block rows with their shape")
+            self._s = None
+            B, N1, m = self.shape = tuple(int(v) for v in shape)
+        else:
+            self._s = np.asarray(s, float)
+            if self._s.ndim == 2:
+                self._s = self._s[None]
+            B, N1, m = self.shape = self._s.shape
+        self.rows = rows
         self.dt = float(dt)
         self.rdot_end = np.zeros((B, m)) if rdot_end is None else \
             np.asarray(rdot_end, float).reshape(B, m)
@@ -562,12 +629,28 @@ class GridRoad:
                        for key in keys}
         self.windows = windows      # optional (road, input, k_lo, k_hi): s is 0 outside
 
+    @property
+    def s(self):
+        """(B, N+1, m) road samples (built from the block rows on first use)."""
+        if self._s is None:
+            self._s = self.rows.dense(self.shape)
+        return self._s
+
+    @property
+    def s0(self):
+        """(B, m) road just after t_0."""
+        if self._s is None:
+            B, _, m = self.shape
+            return self.rows.values(np.repeat(np.arange(B), m), np.zeros(B * m, int),
+                                    np.tile(np.arange(m), B)).reshape(B, m)
+        return self._s[:, 0]
+
     def active_blocks(self, L, nb):
         """(B, m, nb) bool: blocks of L samples where an input may be non-zero, or None."""
         if self.windows is None:
             return None
         r, j, lo, hi = (np.asarray(a, int) for a in self.windows)
-        B, _, m = self.s.shape
+        B, _, m = self.shape
         mark = np.zeros((B, m, nb + 1), int)
         ok = hi >= lo
         np.add.at(mark, (r[ok], j[ok], lo[ok] // L), 1)
@@ -576,11 +659,11 @@ class GridRoad:
 
     @property
     def n_steps(self):
-        return self.s.shape[1] - 1
+        return self.shape[1] - 1
 
     def _interval_sums(self, road, k):
         """Per queried interval (road, k): Σ −(dslope h + djump)/dt and Σ dslope, (Q, m)."""
-        ev, B, N1, m = self.events, *self.s.shape
+        ev, B, N1, m = self.events, *self.shape
         Q = len(road)
         cR, D = np.zeros((Q, m)), np.zeros((Q, m))
         if ev["k"].size == 0 or Q == 0:
@@ -614,7 +697,7 @@ class GridRoad:
         ``_assemble``); the central difference uses s_−1 = s_0 and s_N+1 = s_N.
         """
         ev, dt = self.events, self.dt
-        B, N1, m = self.s.shape
+        B, N1, m = self.shape
         N = N1 - 1
         s = self.s
         if ev["k"].size == 0 and N >= 1:     # no events: only the end rows differ
@@ -833,6 +916,27 @@ class ScanPlan:
                 self.Mb, self.L, self.ns, self.L * self.p)
         return self._Q
 
+    @property
+    def Q_by_column(self):
+        """(L, ns, p L): :attr:`Q` of the one model, columns grouped per output column."""
+        if getattr(self, "_Q_col", None) is None:
+            L, p, ns = self.L, self.p, self.ns
+            self._Q_col = np.ascontiguousarray(
+                self.Q[0].reshape(L, ns, L, p).transpose(0, 1, 3, 2).reshape(L, ns, p * L))
+        return self._Q_col
+
+    @property
+    def rows_T(self):
+        """Per input: (m, L, p L) block outputs (one contiguous L-column group per output
+        column) and (m, L, ns) the block's carry, for :func:`_scan_rows`."""
+        if getattr(self, "_rows_T", None) is None:
+            L, p, m = self.L, self.p, self.m
+            Tq = self.Tw[0].reshape(m, L, L, p).transpose(0, 1, 3, 2).reshape(m, L, p * L)
+            self._rows_T = (np.ascontiguousarray(Tq), np.ascontiguousarray(self.Wcw[0]))
+            self.P_out = np.ascontiguousarray(
+                self.P[0].reshape(self.ns, L, p).transpose(2, 0, 1))     # (p, ns, L)
+        return self._rows_T
+
     @staticmethod
     def _taylor_terms(A, B, dt, max_terms=40):
         """``A^j B`` for j < J, J where the terms (dt^j / j!) have died out; None if slow.
@@ -968,7 +1072,7 @@ class blas_threads:
             setter(o)
 
 
-def scan_outputs(plan, road, z0=None, skip_flat: bool = True, out=None):
+def scan_outputs(plan, road, z0=None, skip_flat: bool = True, out=None, consume=None):
     """Columns y (B, N+1, p) of the blocked recursion for a batch of roads or models.
 
     Either ``plan`` holds one model and ``road`` B roads, or ``plan`` holds B models and
@@ -976,15 +1080,17 @@ def scan_outputs(plan, road, z0=None, skip_flat: bool = True, out=None):
     rest at equilibrium).  ``skip_flat`` skips the road part of every (block, wheel) whose
     road samples are all zero — a flat road between bumps contributes nothing, exactly.
     Runs with one BLAS thread (the products are small; for parallelism use processes,
-    as :func:`bumplib.sweep` (in :mod:`bumplib.sweeps`) does).  ``out``: a (B, nb, L p) work array to reuse (the
-    result is then a view of it).
+    as :func:`bumplib.sweep` (in :mod:`bumplib.sweeps`) does).  ``out``: a work array to
+    reuse (the result is then a view of it).  ``consume(b0, b1, y)``: called with the
+    outputs of roads b0..b1−1 (a (b1 − b0, N+1, p) view, valid only during the call)
+    instead of returning them — batches of roads then keep their outputs in the cache.
     """
     with blas_threads(1):
-        return _scan_outputs(plan, road, z0, skip_flat, out)
+        return _scan_outputs(plan, road, z0, skip_flat, out, consume)
 
 
 def _scan_outputs(plan: ScanPlan, road: GridRoad, z0=None, skip_flat: bool = True,
-                  out=None):
+                  out=None, consume=None):
     """Columns y (B, N+1, p) of the blocked recursion for a batch of roads or models.
 
     Either ``plan`` holds one model and ``road`` B roads, or ``plan`` holds B models and
@@ -992,6 +1098,14 @@ def _scan_outputs(plan: ScanPlan, road: GridRoad, z0=None, skip_flat: bool = Tru
     rest at equilibrium).  ``skip_flat`` skips the road part of every (block, wheel) whose
     road samples are all zero — a flat road between bumps contributes nothing, exactly.
     """
+    rows = road.rows
+    if (rows is not None and plan.Mb == 1 and rows.L == plan.L and skip_flat
+            and not np.any(plan.Dd)):
+        return _scan_rows(plan, road, z0, out, consume)
+    if consume is not None:
+        Y = _scan_outputs(plan, road, z0, skip_flat, out)
+        consume(0, Y.shape[0], Y)
+        return None
     s = road.s
     Bs, N1, m = s.shape
     Mb, L, p, ns = plan.Mb, plan.L, plan.p, plan.ns
@@ -1047,44 +1161,7 @@ def _scan_outputs(plan: ScanPlan, road: GridRoad, z0=None, skip_flat: bool = Tru
             pieces.append((slice(None), kb,
                            np.moveaxis((X @ Tj).reshape(kb.size, Mb, L * p), 1, 0)))
             W[:, kb] += np.moveaxis((X @ Wj).reshape(kb.size, Mb, ns), 1, 0)
-    ev = road.events
-    E = ev["k"].size
-    if E:
-        if Mb == 1:
-            bi = ev["road"]
-            mi = np.zeros(E, int)
-            k, j, h, dsl, djp = ev["k"], ev["input"], ev["h"], ev["dslope"], ev["djump"]
-        else:   # every model sees every event of the one road
-            bi = np.repeat(np.arange(Mb), E)
-            mi = bi
-            k, j, h, dsl, djp = (np.tile(ev[key], Mb) for key in
-                                 ("k", "input", "h", "dslope", "djump"))
-        delta = plan.event_forcing(h, j, dsl, djp, mi)             # (E', ns)
-        blk, pos = k // L, k % L
-        # a kick δ at block position i: Φ^(L−1−i) δ into the carry, C Φ^(j−1−i) δ into
-        # the block's outputs j > i; computed per position (slices, no gathers)
-        order = np.argsort(pos, kind="stable")
-        bi, blk, pos, mi, delta = bi[order], blk[order], pos[order], mi[order], delta[order]
-        cuts = np.flatnonzero(np.r_[True, pos[1:] != pos[:-1], True])
-        dW = np.empty((delta.shape[0], ns))
-        dY = np.empty((delta.shape[0], L * p))
-        for a, b in zip(cuts[:-1], cuts[1:]):
-            i = pos[a]
-            if Mb == 1:
-                dW[a:b] = delta[a:b] @ plan.FpT_rev0[i]
-                dY[a:b] = delta[a:b] @ plan.Q[0, i]
-            else:
-                mm = mi[a:b]
-                dW[a:b] = np.einsum("en,emn->em", delta[a:b], plan.Fp[mm, L - 1 - i])
-                dY[a:b] = np.einsum("en,enq->eq", delta[a:b], plan.Q[mm, i])
-        key = bi * nb + blk
-        ukey, first = np.unique(key, return_index=True)
-        if ukey.size == key.size:                          # one event per block: plain adds
-            W[bi, blk] += dW
-            ev_Y = (bi, blk, dY, None)
-        else:
-            np.add.at(W, (bi, blk), dW)
-            ev_Y = (bi, blk, dY, first)
+    ev_Y = _event_kicks(plan, road, nb, W)
     F = plan.PhiL0 if Mb == 1 else plan.PhiL
     c = linear_scan(F, W, z0, loop_below=48 if B < 16 else 1 << 30)   # (B, nb+1, ns)
     if out is not None and out.shape == (B, nb, L * p):
@@ -1093,19 +1170,159 @@ def _scan_outputs(plan: ScanPlan, road: GridRoad, z0=None, skip_flat: bool = Tru
         Y = c[:, :nb] @ (plan.P[0] if Mb == 1 else plan.P)          # (B, nb, L p)
     for bb, kb, piece in pieces:
         Y[bb, kb] += piece
-    if E:
-        eb, ek, dY, first = ev_Y
-        if first is None:
-            Y[eb, ek] += dY
-        else:                                              # a block holds several events
-            rest = np.ones(eb.size, bool)
-            rest[first] = False
-            Y[eb[first], ek[first]] += dY[first]
-            np.add.at(Y, (eb[rest], ek[rest]), dY[rest])
+    if ev_Y is not None:
+        _add_kicks(Y, ev_Y, slice(None))
     Y = Y.reshape(B, nb * L, p)
     if np.any(plan.Dd):       # columns that feel the road rate directly (tyre forces, q̈_wheel)
         _rdot_columns(plan, road, Y.reshape(B, nb, L * p), s, nb, L, p, N, Mb)
     return Y[:, :N1]
+
+
+def _scan_rows(plan: ScanPlan, road: GridRoad, z0=None, out=None, consume=None,
+               cache_bytes: float = 1.5e6):
+    """:func:`scan_outputs` for B roads held as :class:`BlockRows` (one model, no ṙ terms).
+
+    Only the stored blocks enter the input products.  The carries are found for the whole
+    batch, then the outputs a few roads at a time, so each group's outputs stay in the
+    CPU cache (``cache_bytes``) while ``consume(b0, b1, y)`` reduces them (y: a (b1 − b0,
+    N+1, p) view, each column contiguous).  Without ``consume``, the result is a (B, N+1,
+    p) view of a (p, B, nb, L) array (``out`` to reuse one).
+    """
+    rows = road.rows
+    B, N1, m = road.shape
+    L, p, ns = plan.L, plan.p, plan.ns
+    nb = -(-N1 // L)
+    if z0 is None:
+        z0 = -(road.s0 @ plan.G2[0].T)
+    z0 = np.broadcast_to(np.asarray(z0, float), (B, ns))
+    Tout, Tcar = plan.rows_T
+    # 1. what each stored block and each kick adds to the carry, then all carries
+    W = _scratch("W", (B, nb, ns), zero=True)
+    for j in range(m):
+        a, b = rows.bounds[j], rows.bounds[j + 1]
+        if a < b:
+            W[rows.road[a:b], rows.block[a:b]] += rows.X[a:b] @ Tcar[j]
+    ev_Y = _event_kicks(plan, road, nb, W, by_column=True)
+    hits = misses = None
+    if ev_Y is not None:            # kicks inside a stored block join that block's row
+        eb, ek, dY, _, ej = ev_Y
+        q_key = (ej * B + eb) * nb + ek
+        pos = np.clip(np.searchsorted(rows.key, q_key), 0, max(rows.key.size - 1, 0))
+        hit = rows.key[pos] == q_key if rows.key.size else np.zeros(eb.size, bool)
+        o = np.argsort(pos[hit], kind="stable")
+        ph, dh = pos[hit][o], dY[hit][o]
+        head = np.flatnonzero(np.concatenate([[True], ph[1:] != ph[:-1]]))
+        if head.size < ph.size:                    # several kicks in one row: sum them
+            ph, dh = ph[head], np.add.reduceat(dh, head, axis=0)
+        hits = (ph, dh)
+        misses = (eb[~hit], ek[~hit], dY[~hit])
+    C = _scratch("C", (B, nb, ns))        # c_k at each block start: c_k+1 = Φ^L c_k + W_k
+    tmp = _scratch("tmp", (B, ns))
+    FLt = np.ascontiguousarray(plan.PhiL0.T)
+    C[:, 0] = z0
+    for k in range(nb - 1):
+        np.matmul(C[:, k], FLt, out=tmp)
+        np.add(tmp, W[:, k], out=C[:, k + 1])
+    cb = C.reshape(B * nb, ns)
+    # 2. outputs, a cache-sized group of roads at a time
+    if consume is None:
+        Y = out if out is not None and out.shape == (p, B, nb, L) else np.empty((p, B, nb, L))
+    group = max(1, min(B, int(cache_bytes // (8 * p * nb * L))))
+    for b0 in range(0, B, group):
+        b1 = min(B, b0 + group)
+        Yg = Y[:, b0:b1] if consume is None else _scratch("Yg", (p, b1 - b0, nb, L))
+        for q in range(p):
+            np.matmul(cb[b0 * nb:b1 * nb], plan.P_out[q], out=Yg[q].reshape(-1, L))
+        for j in range(m):
+            a, b = rows.bounds[j], rows.bounds[j + 1]
+            r0, r1 = a + np.searchsorted(rows.road[a:b], [b0, b1])
+            if r0 == r1:
+                continue
+            prod = np.matmul(rows.X[r0:r1], Tout[j], out=_scratch("prod", (r1 - r0, p * L)))
+            if hits is not None:
+                h0, h1 = np.searchsorted(hits[0], [r0, r1])
+                if h0 < h1:
+                    prod[hits[0][h0:h1] - r0] += hits[1][h0:h1]
+            bb, kb = rows.road[r0:r1] - b0, rows.block[r0:r1]
+            for q in range(p):
+                Yg[q, bb, kb] += prod[:, q * L:(q + 1) * L]
+        if misses is not None:
+            sel = (misses[0] >= b0) & (misses[0] < b1)
+            if sel.any():
+                for q in range(p):
+                    np.add.at(Yg[q], (misses[0][sel] - b0, misses[1][sel]),
+                              misses[2][sel][:, q * L:(q + 1) * L])
+        if consume is not None:
+            consume(b0, b1, np.moveaxis(Yg.reshape(p, b1 - b0, nb * L)[:, :, :N1], 0, 2))
+    if consume is None:
+        return np.moveaxis(Y.reshape(p, B, nb * L)[:, :, :N1], 0, 2)
+    return None
+
+
+def _event_kicks(plan: ScanPlan, road: GridRoad, nb: int, W: np.ndarray,
+                 by_column: bool = False):
+    """Kinks/jumps between grid points as state kicks: added to the carries W in place.
+
+    Returns (road, block, dY, first, input) for :func:`_add_kicks` (dY: (E, L p) outputs
+    of the kicked blocks — columns (position, output), or (output, position) with
+    ``by_column``; first: None when no two kicks share a block, else the index of each
+    block's first kick), or None without events.
+    """
+    Mb, L, ns, p = plan.Mb, plan.L, plan.ns, plan.p
+    ev = road.events
+    E = ev["k"].size
+    if not E:
+        return None
+    if Mb == 1:
+        bi = ev["road"]
+        mi = np.zeros(E, int)
+        k, j, h, dsl, djp = ev["k"], ev["input"], ev["h"], ev["dslope"], ev["djump"]
+    else:   # every model sees every event of the one road
+        bi = np.repeat(np.arange(Mb), E)
+        mi = bi
+        k, j, h, dsl, djp = (np.tile(ev[key], Mb) for key in
+                             ("k", "input", "h", "dslope", "djump"))
+    delta = plan.event_forcing(h, j, dsl, djp, mi)             # (E', ns)
+    blk, pos = k // L, k % L
+    # a kick δ at block position i: Φ^(L−1−i) δ into the carry, C Φ^(j−1−i) δ into
+    # the block's outputs j > i; computed per position (slices, no gathers)
+    order = np.argsort(pos, kind="stable")
+    bi, blk, pos, mi, delta = bi[order], blk[order], pos[order], mi[order], delta[order]
+    j = j[order]
+    cuts = np.flatnonzero(np.r_[True, pos[1:] != pos[:-1], True])
+    dW = np.empty((delta.shape[0], ns))
+    dY = np.empty((delta.shape[0], L * p))
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        i = pos[a]
+        if Mb == 1:
+            dW[a:b] = delta[a:b] @ plan.FpT_rev0[i]
+            dY[a:b] = delta[a:b] @ (plan.Q_by_column[i] if by_column else plan.Q[0, i])
+        else:
+            mm = mi[a:b]
+            dW[a:b] = np.einsum("en,emn->em", delta[a:b], plan.Fp[mm, L - 1 - i])
+            dY[a:b] = np.einsum("en,enq->eq", delta[a:b], plan.Q[mm, i])
+    key = bi * nb + blk
+    ukey, first = np.unique(key, return_index=True)
+    if ukey.size == key.size:                          # one event per block: plain adds
+        W[bi, blk] += dW
+        ev_Y = (bi, blk, dY, None, j)
+    else:
+        np.add.at(W, (bi, blk), dW)
+        ev_Y = (bi, blk, dY, first, j)
+    return ev_Y
+
+
+def _add_kicks(Y, ev_Y, cols):
+    """Y[road, block] += dY[:, cols] for the kicks of :func:`_event_kicks` (in place)."""
+    eb, ek, dY, first = ev_Y[:4]
+    dY = dY[:, cols]
+    if first is None:
+        Y[eb, ek] += dY
+    else:                                              # a block holds several events
+        rest = np.ones(eb.size, bool)
+        rest[first] = False
+        Y[eb[first], ek[first]] += dY[first]
+        np.add.at(Y, (eb[rest], ek[rest]), dY[rest])
 
 
 def _rdot_columns(plan, road, Y, s, nb, L, p, N, Mb):
@@ -1127,6 +1344,28 @@ def _rdot_columns(plan, road, Y, s, nb, L, p, N, Mb):
     else:
         for k_, j_, v_ in zip(rk, rj, rv):
             Y[:, k_] += plan.Dd[:, :, j_] * v_
+
+
+_LOCAL = threading.local()
+
+
+def _scratch(name: str, shape, zero: bool = False) -> np.ndarray:
+    """A work array of this thread, reused between calls (for arrays that do not escape).
+
+    Sweeps call the scan chunk after chunk with the same shapes; fresh arrays of several MB
+    each time cost page faults and cache misses.
+    """
+    pool = getattr(_LOCAL, "pool", None)
+    if pool is None:
+        pool = _LOCAL.pool = {}
+    n = math.prod(shape)
+    buf = pool.get(name)
+    if buf is None or buf.size < n:
+        buf = pool[name] = np.empty(n)
+    a = buf[:n].reshape(shape)
+    if zero:
+        a.fill(0.0)
+    return a
 
 
 _PLAN_CACHE: dict = {}

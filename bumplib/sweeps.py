@@ -46,6 +46,7 @@ hold lambdas, which do not pickle.  ``workers=1`` leaves the parallelism to Dask
 """
 from __future__ import annotations
 
+import gc
 import importlib
 import os
 import sys
@@ -113,40 +114,99 @@ def _knot_template(prof):
     return out
 
 
-def _fill_track(s_w, j, comps, V, c, a, x_start, lead_time, dt, N1, windows, written):
-    """Add the heights of components at the grid times inside them (padded, per component)."""
-    B = V.size
-    base = (np.arange(B) * s_w.shape[1] + j) * N1                      # flat row offsets
-    flat = s_w.reshape(-1)
-    for comp in comps:
+class _Window:
+    """Grid samples k_lo … k_hi of one component for every road (empty: k_hi < k_lo)."""
+
+    def __init__(self, comp, V, a, x_start, lead_time, dt, N1, L):
         x_lo, x_hi = _window(comp)
         t_lo = lead_time + (x_lo + a - x_start) / V
         t_hi = lead_time + (x_hi + a - x_start) / V
-        k_lo = np.clip(np.ceil(t_lo / dt - 1e-6).astype(int), 0, N1)
-        k_hi = np.clip(np.floor(t_hi / dt + 1e-6).astype(int), -1, N1 - 1)
-        cnt = np.maximum(k_hi - k_lo + 1, 0)
-        width = int(cnt.max(initial=0))
-        if width == 0:
+        self.k_lo = np.clip(np.ceil(t_lo / dt - 1e-6).astype(int), 0, N1)
+        self.k_hi = np.clip(np.floor(t_hi / dt + 1e-6).astype(int), -1, N1 - 1)
+        self.kb0 = self.k_lo // L
+        self.nblk = np.where(self.k_hi >= self.k_lo, self.k_hi // L - self.kb0 + 1, 0)
+        self.nmax = int(self.nblk.max(initial=0))
+
+
+def _component_values(comp, win, has, V, c, a, x_start, lead_time, dt, L, tables):
+    """Heights (Bh, nmax L) at the grid times of the component's blocks, 0 outside it.
+
+    The same numbers as ``comp.height(x, side="right")`` at
+    x = x_start + V (t_k − lead_time) − a; a sinusoidal shape (``Shape.harmonic``) by angle
+    addition from per-road tables of cos/sin(k V dt j), so no per-sample trigonometry.
+    """
+    k_lo, k_hi, kb0, nblk = (getattr(win, n)[has] for n in ("k_lo", "k_hi", "kb0", "nblk"))
+    Vb, cb = V[has], c[has]
+    W = win.nmax * L
+    Bh = has.size
+    first, last = k_lo - kb0 * L, k_hi - kb0 * L                  # valid columns
+    harmonic = getattr(comp.shape, "harmonic", None) if isinstance(comp, Placed) else None
+    if harmonic is not None:
+        a0, a_s, a_c, kw = harmonic
+        cosT, sinT = tables[kw]
+        if Bh < cosT.shape[0]:
+            cosT, sinT = cosT[has], sinT[has]
+        theta = kw * (x_start + Vb * (kb0 * L * dt - lead_time) - a - comp.x0)
+        st, ct = np.sin(theta), np.cos(theta)
+        P = (a_s * st + a_c * ct) * cb
+        Q = (a_s * ct - a_c * st) * cb
+        vals = np.multiply(cosT[:, :W], P[:, None])
+        vals += np.multiply(sinT[:, :W], Q[:, None])
+        if a0:
+            vals += (a0 * cb)[:, None]
+        # the window's end samples follow the exact one-sided rules of Placed.height
+        ends = np.concatenate([k_lo, k_hi])
+        rr = np.tile(np.arange(Bh), 2)
+        xe = x_start + np.tile(Vb, 2) * (ends * dt - lead_time) - a
+        u = xe - comp.x0
+        fix = ~((u > 1e-12) & (u < comp.shape.length - 1e-12))
+        if fix.any():
+            vals[rr[fix], (ends - kb0[rr] * L)[fix]] = \
+                comp.height(xe[fix], side="right") * cb[rr[fix]]
+    else:
+        k = kb0[:, None] * L + np.arange(W)
+        x = x_start + Vb[:, None] * (k * dt - lead_time) - a
+        vals = _height_rows(comp, x, first, last) * cb[:, None]
+    # zero outside the window: only the first and the last block of a road are partial
+    i = np.arange(L)
+    head = vals[:, :L]
+    np.multiply(head, i >= first[:, None], out=head)
+    lastblk = (nblk - 1) * L
+    idx = (np.arange(Bh) * W + lastblk)[:, None] + i
+    flat = vals.reshape(-1)
+    flat[idx] *= i <= (last - lastblk)[:, None]
+    return vals
+
+
+def _track_rows(j, comps, V, c, a, x_start, lead_time, dt, N1, L, nb, tables, wins):
+    """Block rows (road, input, block, X) of all components of track j, sorted."""
+    B = V.size
+    nblk = np.stack([w.nblk for w in wins], axis=1)                   # (B, comps)
+    total = int(nblk.sum())
+    if total == 0:
+        return None
+    start = (np.cumsum(nblk.reshape(-1)) - nblk.reshape(-1)).reshape(nblk.shape)
+    X = np.empty((total, L))
+    road = np.repeat(np.arange(B), nblk.sum(axis=1))
+    block = np.empty(total, np.intp)
+    for ci, (comp, win) in enumerate(zip(comps, wins)):
+        has = np.flatnonzero(win.nblk > 0)
+        if has.size == 0:
             continue
-        has = cnt > 0
-        windows.append((np.flatnonzero(has), np.full(int(has.sum()), j), k_lo[has],
-                        k_hi[has]))
-        col = np.arange(width)
-        ks = k_lo[:, None] + col                                         # (B, width)
-        valid = col < cnt[:, None]
-        x = x_start + V[:, None] * (ks * dt - lead_time) - a
-        vals = _padded_height(comp, x, cnt) * c[:, None]
-        idx = (base[:, None] + ks)[valid]
-        flat[idx] += vals[valid]
-        written.append(idx)
+        vals = _component_values(comp, win, has, V, c, a, x_start, lead_time, dt, L, tables)
+        sel = np.arange(win.nmax)[None, :] < win.nblk[has, None]
+        dest = (start[has, ci][:, None] + np.arange(win.nmax))[sel]
+        X[dest] = vals.reshape(has.size, win.nmax, L)[sel]
+        block[dest] = (win.kb0[has, None] + np.arange(win.nmax))[sel]
+    return road, np.full(total, j), block, X
 
 
-def _padded_height(comp, x, cnt):
+def _height_rows(comp, x, first, last):
     """``comp.height(x, side="right")`` for rows of increasing positions (same numbers).
 
-    Row b holds ``cnt[b]`` valid positions (the rest is padding).  The ends of a shape
-    can only be met by the first or last valid position of a row, so only those are
-    checked against the exact one-sided rules of :meth:`Placed.height`.
+    Row b is valid from column ``first[b]`` to ``last[b]``.  The ends of a shape can only be
+    met by the first or last valid position of a row, so only those are checked against the
+    exact one-sided rules of :meth:`Placed.height`.
     """
     if not isinstance(comp, Placed):
         return comp.height(x.ravel(), side="right").reshape(x.shape)
@@ -161,9 +221,9 @@ def _padded_height(comp, x, cnt):
             near |= np.abs(u - us) <= 1e-12
         rows, cols = np.nonzero(near)
     else:
-        r = np.flatnonzero(cnt > 0)
-        rows = np.r_[r, r]
-        cols = np.r_[np.zeros(r.size, int), cnt[r] - 1]
+        r = np.arange(x.shape[0])
+        rows = np.tile(r, 2)
+        cols = np.concatenate([first, last])
         uu = u[rows, cols]
         keep = (np.abs(uu) <= 1e-12) | (np.abs(uu - shape.length) <= 1e-12)
         rows, cols = rows[keep], cols[keep]
@@ -175,7 +235,7 @@ def _padded_height(comp, x, cnt):
 def road_batch(model, left: Profile | None = None, right: Profile | None = None, *,
                speed, t_end: float, dt: float = 1e-3, left_scale=1.0, right_scale=1.0,
                profile: Profile | None = None, x_start: float = 0.0,
-               lead_time: float = 0.0, out: np.ndarray | None = None) -> GridRoad:
+               lead_time: float = 0.0, block: int = 64) -> GridRoad:
     """Road inputs of B cases at once: one road layout, per case a speed and height scales.
 
     Case b drives the layout at ``speed[b]`` (m/s) with the left track's heights multiplied
@@ -192,9 +252,9 @@ def road_batch(model, left: Profile | None = None, right: Profile | None = None,
     differ between grid points by O(dt²) (the sampling error of either).
 
     Parameters: ``speed``, ``left_scale``, ``right_scale`` numbers or arrays of B values;
-    ``t_end`` (s, required) and ``dt`` (s) give the grid; ``out`` an optional zeroed work
-    array (B, m, N+1) to fill (clear it afterwards with :func:`clear_road`).  Returns a
-    :class:`bumplib.simulate.GridRoad` with ``s`` of shape (B, N+1, m).
+    ``t_end`` (s, required) and ``dt`` (s) give the grid; ``block``: the samples are kept
+    only in the blocks of this many grid times where a bump is (the scan's block length).
+    Returns a :class:`bumplib.simulate.GridRoad` (``road.s`` (B, N+1, m) on demand).
     """
     n_steps = _simulate._grid(t_end, dt)
     V = np.atleast_1d(np.asarray(speed, float))
@@ -206,22 +266,31 @@ def road_batch(model, left: Profile | None = None, right: Profile | None = None,
     m = len(model.inputs)
     N1 = n_steps + 1
     tN = n_steps * dt
-    if out is not None:                              # a zeroed work array to reuse
-        if out.shape != (B, m, N1) or not out.flags.c_contiguous:
-            raise ValueError(f"out must be a C-contiguous zero array of shape {(B, m, N1)}")
-        s_w = out
-    else:
-        s_w = np.zeros((B, m, N1))                   # wheel-major memory
-    s = s_w.transpose(0, 2, 1)                       # (B, N1, m) view
-    written = []        # flat indices set in s_w (to clear a reused work array)
-    windows = []        # (road, input, k_lo, k_hi): where s may be non-zero
+    L = int(block)
+    nb = -(-N1 // L)
+    tracks = _tracks(model, left, right, profile)
+    wins = [[_Window(comp, V, a, x_start, lead_time, dt, N1, L) for comp in prof.components]
+            for _, a, _, prof in tracks]
+    # cos/sin(k V dt j) per road for each sinusoidal wavenumber k, as long as needed
+    width = {}
+    for (_, _, _, prof), ws in zip(tracks, wins):
+        for comp, w in zip(prof.components, ws):
+            hm = getattr(getattr(comp, "shape", None), "harmonic", None)
+            if hm is not None and isinstance(comp, Placed):
+                width[hm[3]] = max(width.get(hm[3], 0), w.nmax * L)
+    tables = {}
+    for kw, wd in width.items():
+        arg = np.multiply.outer(kw * V * dt, np.arange(wd))
+        tables[kw] = (np.cos(arg), np.sin(arg))
+    parts = []          # block rows (road, input, block, X)
     ev_parts = []       # knots off the grid: (road, input, tau, v_left, v_right)
     grid_jumps = []     # steps on grid times: (road, input, g)
-    for j, a, side, prof in _tracks(model, left, right, profile):
+    for (j, a, side, prof), ws in zip(tracks, wins):
         c = scale["right" if side == "right" else "left"]
-        # heights at grid times, only inside each component's window
-        _fill_track(s_w, j, prof.components, V, c, a, x_start, lead_time, dt, N1, windows,
-                    written)
+        piece = _track_rows(j, prof.components, V, c, a, x_start, lead_time, dt, N1, L, nb,
+                            tables, ws)
+        if piece is not None:
+            parts.append(piece)
         # knots of this wheel: breakpoints and steps, heights from the template (one-sided)
         X, hl, hr = _knot_template(prof)
         if X.size == 0:
@@ -241,24 +310,16 @@ def road_batch(model, left: Profile | None = None, right: Profile | None = None,
         if bb.size:
             ev_parts.append((bb, np.full(bb.size, j), tau[bb, xx], hl[xx] * c[bb],
                              hr[xx] * c[bb]))
-    road = _assemble_events(s, dt, ev_parts, grid_jumps)
-    road.windows = tuple(np.concatenate([w[i] for w in windows]) if windows else
-                         np.zeros(0, int) for i in range(4))
-    road._written = (s_w, written)
-    return road
+    rows = _simulate.BlockRows.merge(L, B, m, nb, parts)
+    return _assemble_events(rows.values, (B, N1, m), dt, ev_parts, grid_jumps, rows)
 
 
-def clear_road(road: GridRoad):
-    """Zero what :func:`road_batch` wrote into its ``out`` array, so it can be reused."""
-    s_w, written = road._written
-    flat = s_w.reshape(-1)
-    for idx in written:
-        flat[idx] = 0.0
+def _assemble_events(sample, shape, dt, ev_parts, grid_jumps, rows):
+    """GridRoad from block rows plus off-grid knots (one-sided values) and grid steps.
 
-
-def _assemble_events(s, dt, ev_parts, grid_jumps):
-    """GridRoad from grid samples plus off-grid knots (one-sided values) and grid steps."""
-    B, N1, m = s.shape
+    ``sample(b, k, j)``: the road samples s (right values at grid times) of the rows.
+    """
+    B, N1, m = shape
     N = N1 - 1
     def cat(parts, i, dtype=float):
         return (np.concatenate([p[i] for p in parts]).astype(dtype) if parts
@@ -275,7 +336,7 @@ def _assemble_events(s, dt, ev_parts, grid_jumps):
     jkey, jd_sorted = jkey[order], jd[order]
 
     def left_at(b, k, j):
-        v = s[b, k, j].copy()
+        v = sample(b, k, j)
         if jkey.size:
             q = (b * N1 + k) * m + j
             pos = np.clip(np.searchsorted(jkey, q), 0, jkey.size - 1)
@@ -283,8 +344,9 @@ def _assemble_events(s, dt, ev_parts, grid_jumps):
             v[hit] -= jd_sorted[pos[hit]]
         return v
 
-    rdot_end = (left_at(np.repeat(np.arange(B), m), np.full(B * m, N),
-                        np.tile(np.arange(m), B)) - s[:, N - 1].reshape(-1)).reshape(B, m) / dt
+    bm, jm = np.repeat(np.arange(B), m), np.tile(np.arange(m), B)
+    rdot_end = (left_at(bm, np.full(B * m, N), jm)
+                - sample(bm, np.full(B * m, N - 1), jm)).reshape(B, m) / dt
     events = {"road": [jb], "k": [jg - 1], "input": [jj], "h": [np.zeros(jb.size)],
               "dslope": [np.zeros(jb.size)], "djump": [jd]}
     if tau.size:
@@ -296,7 +358,7 @@ def _assemble_events(s, dt, ev_parts, grid_jumps):
         last = np.r_[grp[1:] != grp[:-1], True]
         # previous knot: the grid time t_k (right value) or the previous event's right side
         t_prev = np.where(first, k * dt, np.r_[0.0, tau[:-1]])
-        v_prev = np.where(first, s[eb, k, ej], np.r_[0.0, vr[:-1]])
+        v_prev = np.where(first, sample(eb, k, ej), np.r_[0.0, vr[:-1]])
         t_next = np.where(last, (k + 1) * dt, np.r_[tau[1:], 0.0])
         v_next = np.where(last, left_at(eb, k + 1, ej), np.r_[vl[1:], 0.0])
         before = (vl - v_prev) / (tau - t_prev)
@@ -311,7 +373,7 @@ def _assemble_events(s, dt, ev_parts, grid_jumps):
         lastN = last & (k == N - 1)
         rdot_end[eb[lastN], ej[lastN]] = after[lastN]
     ev = {key: np.concatenate(v) for key, v in events.items()}
-    return GridRoad(s, dt, rdot_end, ev)
+    return GridRoad(None, dt, rdot_end, ev, rows=rows, shape=shape)
 
 
 def grid_road_knots(road: GridRoad, b: int, inputs: Sequence[str]) -> pd.DataFrame:
@@ -400,9 +462,9 @@ def simulate_roads(model, road: GridRoad, outputs: Sequence[str], x0=None,
 def _z0(plan, road, x0, n):
     if x0 is None:
         return None
-    x0 = np.array(np.broadcast_to(np.asarray(x0, float), (max(road.s.shape[0], plan.Mb), 2 * n)))
+    x0 = np.array(np.broadcast_to(np.asarray(x0, float), (max(road.shape[0], plan.Mb), 2 * n)))
     E = plan.B[:, :n, :]                 # first block of B is E = M⁻¹ B_rdot
-    s0 = road.s[:, 0]
+    s0 = road.s0
     x0[:, n:] -= np.einsum("bnm,bm->bn", np.broadcast_to(E, (x0.shape[0],) + E.shape[1:]),
                            np.broadcast_to(s0, (x0.shape[0], s0.shape[1])))
     G2 = np.broadcast_to(plan.G2, (x0.shape[0],) + plan.G2.shape[1:])
@@ -538,7 +600,7 @@ def simulate_models(plan: ScanPlan, road: GridRoad, x0=None) -> np.ndarray:
 # reducers: (B, N+1) time series of one column -> (B,) metric
 
 def _peak(y, t):
-    return np.max(np.abs(y), axis=1)
+    return np.maximum(y.max(axis=1), -y.min(axis=1))     # max |y| without an |y| copy
 
 
 def _rms(y, t):
@@ -666,19 +728,24 @@ _JOB: _Job | None = None
 
 
 def _run_chunk(i0: int, i1: int) -> pd.DataFrame:
-    with blas_threads(1):      # many small products: threads only add overhead
-        return _run_chunk_1(i0, i1)
-
-
-def _run_chunk_1(i0: int, i1: int) -> pd.DataFrame:
     job = _JOB
     cases = job.cases.iloc[i0:i1]
     t = np.arange(job.n_steps + 1) * job.dt
     if job.param_cols:
-        Y = _chunk_params(job, cases)
-    else:
-        Y = _chunk_roads(job, cases)
-    return _reduce(job, cases, Y, t)
+        return _reduce(job, cases, _chunk_params(job, cases), t)
+    if job.road is None and job.reducers:      # reduce each cache-sized group of roads
+        metrics = {f"{name}_{r}": np.empty(len(cases)) for name in job.outputs
+                   for r in job.reducers}
+
+        def consume(b0, b1, y):
+            for key, value in _metrics(job, y, t).items():
+                metrics[key][b0:b1] = value
+        _chunk_roads(job, cases, consume)
+        out = cases.reset_index(drop=True).copy()
+        for key, value in metrics.items():
+            out[key] = value
+        return out
+    return _reduce(job, cases, _chunk_roads(job, cases), t)
 
 
 def _road_args(job, cases):
@@ -690,7 +757,7 @@ def _road_args(job, cases):
                 right_scale=col("right_scale", 1.0) * both)
 
 
-def _chunk_roads(job, cases):
+def _chunk_roads(job, cases, consume=None):
     if job.road is not None:       # one fixed road for every case: nothing to batch
         road = job.road
         return np.repeat(simulate_roads(job.model, road, job.outputs, job.x0), len(cases), 0)
@@ -698,20 +765,14 @@ def _chunk_roads(job, cases):
     if np.isnan(args["speed"]).any():
         raise ValueError("cases need a 'speed' column (m/s) to drive the road layout, or "
                          "pass road=<knots DataFrame> for one fixed road")
-    B, m, N1 = len(cases), len(job.model.inputs), job.n_steps + 1
-    bufs = job.__dict__.setdefault("buffers", {})
-    if bufs.get("s") is None or bufs["s"].shape[0] < B:
-        bufs["s"] = np.zeros((B, m, N1))
-    road = road_batch(job.model, job.left, job.right, profile=job.profile, t_end=job.t_end,
-                      dt=job.dt, x_start=job.x_start, lead_time=job.lead_time,
-                      out=bufs["s"][:B], **args)
     plan = _simulate._plan(job.model, job.dt, job.outputs)
-    shape = (B, -(-N1 // plan.L), plan.L * plan.p)
-    if bufs.get("y") is None or bufs["y"].shape != shape:
-        bufs["y"] = np.empty(shape)
-    Y = simulate_roads(job.model, road, job.outputs, job.x0, out=bufs["y"])
-    clear_road(road)
-    return Y
+    road = road_batch(job.model, job.left, job.right, profile=job.profile, t_end=job.t_end,
+                      dt=job.dt, x_start=job.x_start, lead_time=job.lead_time, block=plan.L,
+                      **args)
+    z0 = _z0(plan, road, job.x0, len(job.model.coordinates))
+    if consume is not None:
+        return scan_outputs(plan, road, z0, consume=consume)
+    return scan_outputs(plan, road, z0)
 
 
 def _chunk_params(job, cases):
@@ -762,14 +823,16 @@ def _reduce(job, cases, Y, t):
         for c, name in enumerate(job.outputs):
             long[name] = Y[:, :, c].reshape(-1)
         return long
-    for c, name in enumerate(job.outputs):
-        for rname, fn in job.reducers.items():     # per column: (B, N+1) strided views
-            out[f"{name}_{rname}"] = np.asarray(fn(Y[:, :, c], t), float).reshape(len(cases))
+    for key, value in _metrics(job, Y, t).items():
+        out[key] = value
     return out
 
 
-def _worker_init():
-    set_blas_threads(1)
+def _metrics(job, Y, t) -> dict:
+    """``{"<output>_<reducer>": (B,) values}`` of time series Y (B, N+1, p)."""
+    B = Y.shape[0]
+    return {f"{name}_{rname}": np.asarray(fn(Y[:, :, c], t), float).reshape(B)
+            for c, name in enumerate(job.outputs) for rname, fn in job.reducers.items()}
 
 
 def _available_cores() -> int:
@@ -857,28 +920,22 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
     bounds = [(i, min(i + chunk, len(df))) for i in range(0, len(df), chunk)]
     bar = _Progress(len(df), enabled=progress)
     try:
-        t0 = time.perf_counter()
-        parts = [_run_chunk(*bounds[0])]
-        bar.update(bounds[0][1])
-        rest = bounds[1:]
-        est = (time.perf_counter() - t0) * len(rest)
-        cores = _available_cores()
-        if workers is None:
-            workers = cores if (est > 0.5 and cores > 1) else 1
-        workers = max(1, min(int(workers), len(rest) or 1))
-        if workers > 1 and rest and _fork_ok():
-            import multiprocessing as mp
-
-            with mp.get_context("fork").Pool(workers, initializer=_worker_init) as pool:
-                done = bounds[0][1]
-                for (i0, i1), part in zip(rest, pool.imap(_star_chunk, rest)):
-                    parts.append(part)
-                    done += i1 - i0
-                    bar.update(done)
-        else:
-            for i0, i1 in rest:
-                parts.append(_run_chunk(i0, i1))
-                bar.update(i1)
+        with blas_threads(1):      # many small products: BLAS threads only add overhead
+            t0 = time.perf_counter()
+            parts = [_run_chunk(*bounds[0])]
+            bar.update(bounds[0][1])
+            rest = bounds[1:]
+            est = (time.perf_counter() - t0) * len(rest)
+            cores = _available_cores()
+            if workers is None:
+                workers = cores if (est > 0.2 and cores > 1) else 1
+            workers = max(1, min(int(workers), len(rest) or 1))
+            if workers > 1 and rest:
+                parts += _run_parallel(rest, workers, bar, bounds[0][1])
+            else:
+                for i0, i1 in rest:
+                    parts.append(_run_chunk(i0, i1))
+                    bar.update(i1)
     finally:
         bar.close()
         _JOB = None
@@ -887,6 +944,70 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
 
 def _star_chunk(bounds):
     return _run_chunk(*bounds)
+
+
+def _run_parallel(bounds, workers, bar, done):
+    """Chunks split into ``workers`` contiguous shares: this process runs the first, forked
+    copies of it the others (no pool, no pickling of the model; only the reduced frames
+    come back).  Without fork (Windows, macOS spawn): threads, which overlap less."""
+    shares = [[bounds[i] for i in idx] for idx in
+              np.array_split(np.arange(len(bounds)), workers) if idx.size]
+    if not _fork_ok():
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(workers) as pool:
+            out = []
+            for (i0, i1), part in zip(bounds, pool.map(_star_chunk, bounds)):
+                out.append(part)
+                done += i1 - i0
+                bar.update(done)
+        return out
+    import multiprocessing as mp
+
+    ctx = mp.get_context("fork")
+    children = []
+    gc.freeze()        # the children's collector must not touch (and so copy) every page
+    try:
+        for share in shares[1:]:
+            recv, send = ctx.Pipe(duplex=False)
+            proc = ctx.Process(target=_child, args=(share, send), daemon=True)
+            proc.start()
+            send.close()
+            children.append((proc, recv, share))
+        out = []
+        for i0, i1 in shares[0]:
+            out.append(_run_chunk(i0, i1))
+            done += (i1 - i0) * len(shares)          # the others run as fast
+            bar.update(min(done, bar.total))
+        for proc, recv, share in children:
+            try:
+                status, payload = recv.recv()
+            except EOFError:
+                raise RuntimeError(f"a sweep worker process died (exit code "
+                                   f"{proc.exitcode}) on cases {share[0][0]}-{share[-1][1] - 1}")
+            proc.join()
+            if status == "error":
+                raise payload
+            out += payload
+        return out
+    finally:
+        gc.unfreeze()
+        for proc, recv, _ in children:
+            if proc.is_alive():
+                proc.terminate()
+            recv.close()
+
+
+def _child(share, conn):
+    try:
+        conn.send(("ok", [_run_chunk(i0, i1) for i0, i1 in share]))
+    except BaseException as exc:            # noqa: BLE001 - re-raised in the parent
+        try:
+            conn.send(("error", exc))
+        except Exception:                   # an exception that does not pickle
+            conn.send(("error", RuntimeError(f"{type(exc).__name__}: {exc}")))
+    finally:
+        conn.close()
 
 
 def _fork_ok() -> bool:

@@ -189,6 +189,68 @@ def test_road_batch_half_sines_exact_for_its_own_knots(car):
         close(Y[b], S.simulate_reference(car, knots, t_end=5.0, outputs=outs), rtol=1e-4)
 
 
+@pytest.mark.parametrize("block", [8, 64])
+def test_road_batch_samples_are_the_profile_heights(car, block):
+    """Block rows (angle addition for sinusoids, the shape's own h otherwise) hold exactly
+    the heights at the grid times, also for bumps cut by t = 0 or t_end and for bumps that
+    share a block (block = 8)."""
+    R = bl.roads
+    hav = R.haversine(0.08, 1.2).components[0].shape
+    left = (R.sequence(hav, [0.3, 1.6, 2.9]) + R.flat_top(0.07, 0.4, 0.5, x0=5.0)
+            + R.circular_arc(0.05, 1.0, x0=7.0))
+    right = R.sequence(R.half_sine(0.1, 0.9).components[0].shape, [0.5, 1.45, 6.2]) + \
+        R.rectangle(0.04, 0.33, x0=4.0001)
+    speeds = np.array([5.0, 6.1234, 8.7654])
+    cl, cr = np.array([1.0, 0.6, 1.3]), np.array([0.9, 1.0, 1.2])
+    t_end, dt, x_start = 1.3, 1e-3, 0.45                        # cuts bumps at both ends
+    road = SW.road_batch(car, left, right, speed=speeds, left_scale=cl, right_scale=cr,
+                         t_end=t_end, x_start=x_start, block=block)
+    t = np.arange(road.n_steps + 1) * dt
+    for b, V in enumerate(speeds):
+        for j, (_, a, side, prof) in enumerate(R.wheel_tracks(car, left, right)):
+            c = cl[b] if side == "left" else cr[b]
+            want = prof.height(x_start + V * t - a, side="right") * c
+            np.testing.assert_allclose(road.s[b, :, j], want, rtol=0, atol=1e-15)
+    # point lookups and the dense form agree
+    rows = road.rows
+    bb, kk, jj = np.meshgrid(range(3), range(0, road.n_steps + 1, 7), range(4),
+                             indexing="ij")
+    np.testing.assert_array_equal(rows.values(bb.ravel(), kk.ravel(), jj.ravel()),
+                                  road.s[bb.ravel(), kk.ravel(), jj.ravel()])
+
+
+def test_block_rows_merge_sums_shared_blocks_and_checks_order():
+    L, B, m, nb = 4, 2, 2, 3
+    X = np.arange(16.0).reshape(4, L)
+    rows = S.BlockRows.merge(L, B, m, nb, [(np.array([1, 0]), np.array([0, 0]),
+                                            np.array([2, 2]), X[:2]),
+                                           (np.array([1, 1]), np.array([0, 1]),
+                                            np.array([2, 0]), X[2:])])
+    assert rows.X.shape == (3, L)
+    dense = rows.dense((B, nb * L - 1, m))
+    np.testing.assert_array_equal(dense[1, 8:11, 0], (X[0] + X[2])[:3])
+    np.testing.assert_array_equal(dense[0, 8:11, 0], X[1][:3])
+    np.testing.assert_array_equal(dense[1, 0:4, 1], X[3])
+    with pytest.raises(ValueError, match="sorted"):
+        S.BlockRows(L, B, m, nb, [1, 0], [0, 0], [0, 0], X[:2])
+
+
+def test_outputs_reduced_in_cache_sized_groups_equal_the_whole_batch(car):
+    left, right = scaled_layout(1.0, 1.0)
+    vd = bl.roads.sequence(bl.roads.half_sine(0.1, 2.0).components[0].shape, [4.0, 9.0])
+    road = SW.road_batch(car, vd, right, speed=[6.0, 7.0, 8.0, 9.0, 10.0], t_end=2.5)
+    plan = S._plan(car, 1e-3, ["Z_ddot", "Z_a_ddot"])
+    whole = S._scan_rows(plan, road)
+    got = np.full(whole.shape, np.nan)
+
+    def consume(b0, b1, y):
+        got[b0:b1] = y
+    S._scan_rows(plan, road, consume=consume, cache_bytes=1.0)    # one road per group
+    np.testing.assert_array_equal(got, whole)
+    dense = S.GridRoad(road.s.copy(), road.dt, road.rdot_end, road.events)
+    close(whole.reshape(-1, 2), S.scan_outputs(plan, dense).reshape(-1, 2), rtol=1e-12)
+
+
 def test_simulate_roads_with_initial_state(car):
     left, right = scaled_layout(1.0, 1.0)
     road = SW.road_batch(car, left, right, speed=[7.0, 8.0], t_end=2.0)
@@ -274,7 +336,7 @@ def test_sweep_speeds_and_parameters_together(qc):
         assert row.z_s_max == pytest.approx(one.max(), rel=1e-10)
 
 
-def test_sweep_in_processes_equals_in_process(car):
+def test_sweep_in_two_processes_equals_one(car):
     left, right = scaled_layout(1.0, 1.0)
     cases = pd.DataFrame({"speed": np.linspace(5, 10, 9)})
     kw = dict(outputs=["Z_a_ddot"], t_end=2.0, left=left, right=right, chunk=2)
