@@ -9,7 +9,9 @@ Definitions used below
 * peak: the matrix-multiply rate of this machine, measured here with a large numpy matmul
   on all cores (best of a few).  Peak sims/s = peak FLOP/s / (2 N ns²): the cost of the
   bare state update x ← Φ x for N = 10 000 steps and ns = 16 states, done at full matmul
-  speed.  "fraction of peak" = measured sims/s / peak sims/s.
+  speed.  "fraction of peak" = measured sims/s / peak sims/s.  An info line also gives it
+  counting the whole first-order-hold update x ← Φ x + Γ1 u_k + Γ2 u_k+1 (m = 4 inputs),
+  2 N ns (ns + 2m) per run, 1.5 times larger.
 * single simulation: ``bl.simulate(model, knots, t_end=10, outputs=[Z_ddot, Z_a_ddot])``
   (the public DataFrame path, incl. the tyre-lift check) vs ``scipy.integrate.solve_ivp``
   RK45, rtol = 1e-8 (default atol), on the same piecewise-linear road (knots), with
@@ -193,6 +195,9 @@ def batch_roads(model, left, right, peak_sims):
     report("roads x1000: fraction of 2-core matmul peak", f"{frac:.0%}",
            f">= {TARGETS['roads_fraction']:.0%}", frac >= TARGETS["roads_fraction"], "",
            "incl. building the road inputs")
+    ns, m = 2 * len(model.coordinates), len(model.inputs)
+    report("roads x1000: same, counting x <- Phi x + G u", f"{frac * (ns + 2 * m) / ns:.0%}",
+           None, None, "", f"(2 N ns (ns + 2m) per run, {m} inputs at both interval ends)")
 
 
 def batch_params(model, system, knots, peak_sims):
@@ -263,8 +268,9 @@ def main():
     rss_c = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
     all_states = 1000 * (n_steps + 1) * ns * 8 / 2**20
     report("peak RSS (this process / largest child)", f"{rss:.0f}/{rss_c:.0f}", None, None,
-           "MB", f"(all states of 1000 runs would be {all_states:.0f} MB; sweeps keep the "
-           "metrics and one 64-run chunk of the 2 outputs)")
+           "MB", f"(all states of 1000 runs would be {all_states:.0f} MB; road sweeps keep "
+           "the metrics, a 64-run chunk of road samples near the bumps and the outputs of "
+           "a few runs at a time)")
     cold_start()
     missed = [n for n, ok in RESULTS if ok is False]
     print(f"total benchmark time {time.perf_counter() - t_start:.0f} s; "

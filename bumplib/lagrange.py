@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Iterable, Mapping, Sequence
+from typing import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -256,7 +256,6 @@ class LagrangianSystem:
 
     @cached_property
     def _matrices(self) -> LinearMatrices:
-        ps = self.plain_symbols
         quick = self._quadratic_matrices()
         if quick is not None:
             return LinearMatrices(*quick, self._gravity_vector())

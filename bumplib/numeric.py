@@ -6,8 +6,8 @@ model for a new parameter set costs one call of the generated function.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
-from typing import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Mapping
 
 import numpy as np
 import pandas as pd

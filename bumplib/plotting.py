@@ -5,7 +5,6 @@ Paper-style time-series panels, frequency-response plots, and :func:`savefig`, w
 """
 from __future__ import annotations
 
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np

@@ -21,7 +21,6 @@ from __future__ import annotations
 import math
 import threading
 import warnings
-from functools import lru_cache
 
 import numpy as np
 import pandas as pd
@@ -36,7 +35,6 @@ class WheelLiftWarning(UserWarning):
 
 def state_space(model: LinearModel):
     """``A, B`` of the continuous state equation and ``E = M⁻¹B_rdot`` (see module doc)."""
-    n = len(model.coordinates)
     E = sla.cho_solve(model._chol, model.B_rdot)
     A = model.state_matrix()
     B = np.vstack([E, sla.cho_solve(model._chol, model.B_r - model.C @ E)])
@@ -663,7 +661,7 @@ class GridRoad:
 
     def _interval_sums(self, road, k):
         """Per queried interval (road, k): Σ −(dslope h + djump)/dt and Σ dslope, (Q, m)."""
-        ev, B, N1, m = self.events, *self.shape
+        ev, (_, N1, m) = self.events, self.shape
         Q = len(road)
         cR, D = np.zeros((Q, m)), np.zeros((Q, m))
         if ev["k"].size == 0 or Q == 0:
@@ -917,15 +915,6 @@ class ScanPlan:
         return self._Q
 
     @property
-    def Q_by_column(self):
-        """(L, ns, p L): :attr:`Q` of the one model, columns grouped per output column."""
-        if getattr(self, "_Q_col", None) is None:
-            L, p, ns = self.L, self.p, self.ns
-            self._Q_col = np.ascontiguousarray(
-                self.Q[0].reshape(L, ns, L, p).transpose(0, 1, 3, 2).reshape(L, ns, p * L))
-        return self._Q_col
-
-    @property
     def rows_T(self):
         """Per input: (m, L, p L) block outputs (one contiguous L-column group per output
         column) and (m, L, ns) the block's carry, for :func:`_scan_rows`."""
@@ -935,6 +924,8 @@ class ScanPlan:
             self._rows_T = (np.ascontiguousarray(Tq), np.ascontiguousarray(self.Wcw[0]))
             self.P_out = np.ascontiguousarray(
                 self.P[0].reshape(self.ns, L, p).transpose(2, 0, 1))     # (p, ns, L)
+            self.P_flat = np.ascontiguousarray(self.P_out.transpose(1, 0, 2)).reshape(
+                self.ns, p * L)                                          # (ns, p L)
         return self._rows_T
 
     @staticmethod
@@ -1202,20 +1193,19 @@ def _scan_rows(plan: ScanPlan, road: GridRoad, z0=None, out=None, consume=None,
         a, b = rows.bounds[j], rows.bounds[j + 1]
         if a < b:
             W[rows.road[a:b], rows.block[a:b]] += rows.X[a:b] @ Tcar[j]
-    ev_Y = _event_kicks(plan, road, nb, W, by_column=True)
+    kicks = _kick_carries(plan, road, nb, W)
     hits = misses = None
-    if ev_Y is not None:            # kicks inside a stored block join that block's row
-        eb, ek, dY, _, ej = ev_Y
+    if kicks is not None:           # kicks inside a stored block join that block's row
+        eb, ek, epos, delta, ej = kicks
         q_key = (ej * B + eb) * nb + ek
-        pos = np.clip(np.searchsorted(rows.key, q_key), 0, max(rows.key.size - 1, 0))
-        hit = rows.key[pos] == q_key if rows.key.size else np.zeros(eb.size, bool)
-        o = np.argsort(pos[hit], kind="stable")
-        ph, dh = pos[hit][o], dY[hit][o]
-        head = np.flatnonzero(np.concatenate([[True], ph[1:] != ph[:-1]]))
-        if head.size < ph.size:                    # several kicks in one row: sum them
-            ph, dh = ph[head], np.add.reduceat(dh, head, axis=0)
-        hits = (ph, dh)
-        misses = (eb[~hit], ek[~hit], dY[~hit])
+        at = np.clip(np.searchsorted(rows.key, q_key), 0, max(rows.key.size - 1, 0))
+        hit = rows.key[at] == q_key if rows.key.size else np.zeros(eb.size, bool)
+        o = np.flatnonzero(hit)[np.argsort(at[hit], kind="stable")]
+        hits = (at[o], _kick_response(delta[o], plan), epos[o])
+        if not hit.all():
+            miss = ~hit
+            misses = (eb[miss], ek[miss],
+                      _kick_outputs(_kick_response(delta[miss], plan), epos[miss]))
     C = _scratch("C", (B, nb, ns))        # c_k at each block start: c_k+1 = Φ^L c_k + W_k
     tmp = _scratch("tmp", (B, ns))
     FLt = np.ascontiguousarray(plan.PhiL0.T)
@@ -1242,7 +1232,12 @@ def _scan_rows(plan: ScanPlan, road: GridRoad, z0=None, out=None, consume=None,
             if hits is not None:
                 h0, h1 = np.searchsorted(hits[0], [r0, r1])
                 if h0 < h1:
-                    prod[hits[0][h0:h1] - r0] += hits[1][h0:h1]
+                    hr = hits[0][h0:h1] - r0
+                    dY = _kick_outputs(hits[1][h0:h1], hits[2][h0:h1])
+                    if np.any(hr[1:] == hr[:-1]):      # several kicks in one row
+                        np.add.at(prod, hr, dY)
+                    else:
+                        prod[hr] += dY
             bb, kb = rows.road[r0:r1] - b0, rows.block[r0:r1]
             for q in range(p):
                 Yg[q, bb, kb] += prod[:, q * L:(q + 1) * L]
@@ -1259,13 +1254,52 @@ def _scan_rows(plan: ScanPlan, road: GridRoad, z0=None, out=None, consume=None,
     return None
 
 
-def _event_kicks(plan: ScanPlan, road: GridRoad, nb: int, W: np.ndarray,
-                 by_column: bool = False):
+def _kick_carries(plan: ScanPlan, road: GridRoad, nb: int, W: np.ndarray):
+    """One model: kinks/jumps between grid points as state kicks δ, Φ^(L−1−i) δ added to
+    the carries W in place.  Returns (road, block, position, δ, input) per kick, or None
+    without events."""
+    ev = road.events
+    if not ev["k"].size:
+        return None
+    L = plan.L
+    delta = plan.event_forcing(ev["h"], ev["input"], ev["dslope"], ev["djump"])
+    bi, k, j = ev["road"], ev["k"], ev["input"]
+    blk, pos = k // L, k % L
+    by_pos = np.argsort(pos, kind="stable")
+    cuts = np.flatnonzero(np.diff(pos[by_pos], prepend=-1, append=L))
+    dW = np.empty_like(delta)
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        sel = by_pos[a:b]
+        dW[sel] = delta[sel] @ plan.FpT_rev0[pos[sel[0]]]
+    if np.unique(bi * nb + blk).size < bi.size:     # several kicks in one block
+        np.add.at(W, (bi, blk), dW)
+    else:
+        W[bi, blk] += dW
+    return bi, blk, pos, delta, j
+
+
+def _kick_response(delta, plan):
+    """(n, p, 2L): free responses C_q Φ^d δ, d = 0 … L−1, of kicks δ, after L zeros."""
+    n, p, L = delta.shape[0], plan.p, plan.L
+    out = np.zeros((n, p, 2 * L))
+    out[:, :, L:] = (delta @ plan.P_flat).reshape(n, p, L)
+    return out
+
+
+def _kick_outputs(response, pos):
+    """(n, p L) outputs of kicks inside their blocks: C_q Φ^(j−1−i) δ at positions j > i
+    (kick at position i), read as windows of :func:`_kick_response`."""
+    n, p, L2 = response.shape
+    L = L2 // 2
+    windows = np.lib.stride_tricks.sliding_window_view(response, L, axis=2)  # (n, p, L+1, L)
+    return windows[np.arange(n), :, L - 1 - pos].reshape(n, p * L)
+
+
+def _event_kicks(plan: ScanPlan, road: GridRoad, nb: int, W: np.ndarray):
     """Kinks/jumps between grid points as state kicks: added to the carries W in place.
 
-    Returns (road, block, dY, first, input) for :func:`_add_kicks` (dY: (E, L p) outputs
-    of the kicked blocks — columns (position, output), or (output, position) with
-    ``by_column``; first: None when no two kicks share a block, else the index of each
+    Returns (road, block, dY, first) for :func:`_add_kicks` (dY: (E, L p) outputs of the
+    kicked blocks; first: None when no two kicks share a block, else the index of each
     block's first kick), or None without events.
     """
     Mb, L, ns, p = plan.Mb, plan.L, plan.ns, plan.p
@@ -1288,7 +1322,6 @@ def _event_kicks(plan: ScanPlan, road: GridRoad, nb: int, W: np.ndarray,
     # the block's outputs j > i; computed per position (slices, no gathers)
     order = np.argsort(pos, kind="stable")
     bi, blk, pos, mi, delta = bi[order], blk[order], pos[order], mi[order], delta[order]
-    j = j[order]
     cuts = np.flatnonzero(np.r_[True, pos[1:] != pos[:-1], True])
     dW = np.empty((delta.shape[0], ns))
     dY = np.empty((delta.shape[0], L * p))
@@ -1296,7 +1329,7 @@ def _event_kicks(plan: ScanPlan, road: GridRoad, nb: int, W: np.ndarray,
         i = pos[a]
         if Mb == 1:
             dW[a:b] = delta[a:b] @ plan.FpT_rev0[i]
-            dY[a:b] = delta[a:b] @ (plan.Q_by_column[i] if by_column else plan.Q[0, i])
+            dY[a:b] = delta[a:b] @ plan.Q[0, i]
         else:
             mm = mi[a:b]
             dW[a:b] = np.einsum("en,emn->em", delta[a:b], plan.Fp[mm, L - 1 - i])
@@ -1305,16 +1338,16 @@ def _event_kicks(plan: ScanPlan, road: GridRoad, nb: int, W: np.ndarray,
     ukey, first = np.unique(key, return_index=True)
     if ukey.size == key.size:                          # one event per block: plain adds
         W[bi, blk] += dW
-        ev_Y = (bi, blk, dY, None, j)
+        ev_Y = (bi, blk, dY, None)
     else:
         np.add.at(W, (bi, blk), dW)
-        ev_Y = (bi, blk, dY, first, j)
+        ev_Y = (bi, blk, dY, first)
     return ev_Y
 
 
 def _add_kicks(Y, ev_Y, cols):
     """Y[road, block] += dY[:, cols] for the kicks of :func:`_event_kicks` (in place)."""
-    eb, ek, dY, first = ev_Y[:4]
+    eb, ek, dY, first = ev_Y
     dY = dY[:, cols]
     if first is None:
         Y[eb, ek] += dY

@@ -869,10 +869,13 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
         (one row per case and time step; large).
     t_end, dt : s.  road : a knots DataFrame used for every case instead of a layout.
     x0 : initial [q, q̇] (2n,), default rest.  x_start, lead_time : as in ``wheel_inputs``.
-    chunk : cases simulated together (memory holds one chunk of time series:
-        chunk × (N+1) × len(outputs) floats); default 64 roads or 32 parameter sets.
-    workers : processes (each with one BLAS thread); default: all cores when the first
-        chunk says the sweep would take more than about a second, else this process.
+    chunk : cases simulated together; default 64 roads or 32 parameter sets.  Memory
+        holds the road samples of one chunk near its bumps and, for parameter sets or
+        ``reducer=None``, chunk × (N+1) × len(outputs) floats of time series (road
+        sweeps with reducers reduce a few roads at a time, inside the CPU cache).
+    workers : processes (each with one BLAS thread): this one and forked copies, each
+        taking an equal share of the chunks (threads where fork is unavailable); default:
+        all cores when the first chunk says the rest would take more than 0.2 s.
     progress : show a progress line (default: only when the sweep runs longer than 3 s).
 
     Returns

@@ -89,7 +89,6 @@ def test_preloaded_spring_force():
     sym = at.system(preload=True)
     (k_1, delta) = sm.symbols("k_1 delta_s")
     x1, x2 = sym.coordinates
-    D = sm.Symbol("D")
     # spring force on the body = -(k1 (δ - Δ)^3 - k1 δ^3) measured from the loaded position
     force = -sym.equation("x1").subs({x1.diff(bl.lagrange.t, 2): 0,
                                       x1.diff(bl.lagrange.t): 0, x2.diff(bl.lagrange.t): 0})

@@ -20,7 +20,6 @@ the two apart.
 """
 import decimal
 import math
-import warnings
 from pathlib import Path
 
 import numpy as np

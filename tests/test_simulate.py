@@ -131,16 +131,11 @@ def test_energy_balance(qc):
     p = bl.load_params("quarter_car")
     t = res.index.to_numpy()
     zs, zu, vs, vu, r = (res[c].to_numpy() for c in ("z_s", "z_u", "z_s_dot", "z_u_dot", "r"))
-    rdot = np.gradient(r, t)  # exact inside segments (r is linear there)
     breaks = np.array([0.1, 0.2, 0.3, 0.4, 0.6])
-    F = p["k_t"] * (r - zu) + p["c_t"] * (rdot - vu)
-    power_in = F * rdot
-    dissipated = p["c_s"] * (vs - vu) ** 2 + p["c_t"] * (vu - rdot) ** 2
     W = Dd = 0.0
     edges = np.concatenate([[0.0], breaks])
     for a, b in zip(edges[:-1], edges[1:]):
         i0, i1 = int(round(a / dt)), int(round(b / dt))
-        sl = slice(i0 + 1, i1)  # interior points, slope known exactly
         # integrate over [a, b] with one-sided slopes: rebuild rdot of this segment
         seg_rdot = (r[i1] - r[i0]) / (b - a) if b - a > 0 else 0.0
         Fi = p["k_t"] * (r[i0:i1 + 1] - zu[i0:i1 + 1]) + p["c_t"] * (seg_rdot - vu[i0:i1 + 1])
