@@ -18,7 +18,9 @@ Definitions used below
   accelerations from its states; both timed as the best of several runs.  Errors are
   max |a − a_ref| / max |a_ref| against ``scipy.signal.lsim``
   (an independent first-order-hold implementation, exact for this road).
-* batches: ``bl.sweep(...)`` including building the road inputs from the profiles.
+* batches: ``bl.sweep(...)`` including building the road inputs from the profiles, with
+  the outputs of the issue's workload only (``check_tyres=False``); one info line gives the
+  rate with the default wheel-lift check (four tyre-force columns more).
 * cold start: a fresh interpreter running ``import bumplib`` and building every model in
   ``bumplib.models.available()`` from its parameter file.
 
@@ -169,6 +171,12 @@ def road_cases(n=1000, seed=1):
                          "right_scale": rng.uniform(0.5, 1.5, n)})
 
 
+def timed(f):
+    t = time.perf_counter()
+    f()
+    return time.perf_counter() - t
+
+
 def sweep_rates(name, run, n, peak_sims):
     """Sims/s of ``run(workers)`` in one process and on all cores (best of 3 each)."""
     rates, res = {}, None
@@ -187,7 +195,7 @@ def sweep_rates(name, run, n, peak_sims):
 def batch_roads(model, left, right, peak_sims):
     cases = road_cases()
     kw = dict(outputs=OUTPUTS, reducer="peak", t_end=T_END, dt=DT, left=left, right=right,
-              progress=False)
+              progress=False, check_tyres=False)
     rates, res = sweep_rates("roads x1000", lambda w: bl.sweep(model, cases, workers=w, **kw),
                              len(cases), peak_sims)
     assert len(res) == len(cases) and np.all(np.isfinite(res.filter(like="_peak")))
@@ -198,6 +206,11 @@ def batch_roads(model, left, right, peak_sims):
     ns, m = 2 * len(model.coordinates), len(model.inputs)
     report("roads x1000: same, counting x <- Phi x + G u", f"{frac * (ns + 2 * m) / ns:.0%}",
            None, None, "", f"(2 N ns (ns + 2m) per run, {m} inputs at both interval ends)")
+    warnings.simplefilter("ignore", bl.WheelLiftWarning)
+    kw["check_tyres"] = True
+    best = min(timed(lambda: bl.sweep(model, cases, **kw)) for _ in range(2))
+    report("roads x1000: with the wheel-lift check", f"{len(cases) / best:.0f}", None, None,
+           "sims/s", "(bl.sweep's default: 4 tyre forces more per run)")
 
 
 def batch_params(model, system, knots, peak_sims):
@@ -208,7 +221,7 @@ def batch_params(model, system, knots, peak_sims):
                          "K_a", "C_a") if k in p0]
     cases = pd.DataFrame({k: p0[k] * rng.uniform(0.7, 1.3, n) for k in names})
     kw = dict(outputs=OUTPUTS, reducer="peak", t_end=T_END, dt=DT, road=knots, system=system,
-              progress=False)
+              progress=False, check_tyres=False)
     rates, _ = sweep_rates("params x1000", lambda w: bl.sweep(model, cases, workers=w, **kw),
                            n, peak_sims)
     best = max(rates.values())

@@ -573,7 +573,7 @@ class BlockRows:
 
     def values(self, b, k, j):
         """s of road b, input j at grid index k (arrays of equal length)."""
-        b, k, j = (np.asarray(a, np.intp) for a in (b, k, j))
+        b, k, j = np.broadcast_arrays(*(np.asarray(a, np.intp) for a in (b, k, j)))
         out = np.zeros(b.shape)
         if self.key.size == 0 or b.size == 0:
             return out
@@ -697,11 +697,13 @@ class GridRoad:
         ev, dt = self.events, self.dt
         B, N1, m = self.shape
         N = N1 - 1
-        s = self.s
+        at = self._samples
+        allb = np.arange(B)
         if ev["k"].size == 0 and N >= 1:     # no events: only the end rows differ
             ar = np.arange(m)
-            v0 = 0.5 * (s[:, 1] - s[:, 0]) / dt
-            vN = self.rdot_end - 0.5 * (s[:, N] - s[:, N - 1]) / dt
+            zero, last = np.zeros(B, int), np.full(B, N)
+            v0 = 0.5 * (at(allb, zero + 1) - at(allb, zero)) / dt
+            vN = self.rdot_end - 0.5 * (at(allb, last) - at(allb, last - 1)) / dt
             return (np.repeat(np.arange(B), 2 * m), np.tile(np.r_[np.zeros(m, int),
                                                                   np.full(m, N)], B),
                     np.tile(np.r_[ar, ar], B), np.concatenate([v0, vN], axis=1).reshape(-1))
@@ -711,8 +713,7 @@ class GridRoad:
         rk = [ev["k"], ev["k"] + 1]
         rj = [ev["input"], ev["input"]]
         rv = [0.5 * cr_e, 0.5 * (cr_e + ev["dslope"])]
-        g = lambda b, k: (s[b, k + 1] - s[b, k]) / dt  # noqa: E731  (B', m)
-        allb = np.arange(B)
+        g = lambda b, k: (at(b, k + 1) - at(b, k)) / dt  # noqa: E731  (B', m)
         # row 0: the slope after t_0
         cR0, _ = self._interval_sums(allb, np.zeros(B, int))
         fixes = [(allb, np.zeros(B, int), 0.5 * g(allb, 0) + 0.5 * cR0)] if N else []
@@ -732,6 +733,15 @@ class GridRoad:
             rj.append(np.tile(np.arange(m), len(b)))
             rv.append(val.reshape(-1))
         return tuple(np.concatenate(a) for a in (rb, rk, rj, rv))
+
+    def _samples(self, b, k):
+        """s of roads b at grid indices k, all inputs: (len, m)."""
+        b, k = np.broadcast_arrays(np.asarray(b, np.intp), np.asarray(k, np.intp))
+        if self._s is not None:
+            return self._s[b, k]
+        m = self.shape[2]
+        return np.stack([self.rows.values(b, k, np.full(b.shape, j)) for j in range(m)],
+                        axis=-1)
 
     def rdot(self):
         """Road slope at every grid time (B, N+1, m), the convention of :meth:`rdot_terms`."""
@@ -1090,8 +1100,7 @@ def _scan_outputs(plan: ScanPlan, road: GridRoad, z0=None, skip_flat: bool = Tru
     road samples are all zero — a flat road between bumps contributes nothing, exactly.
     """
     rows = road.rows
-    if (rows is not None and plan.Mb == 1 and rows.L == plan.L and skip_flat
-            and not np.any(plan.Dd)):
+    if rows is not None and plan.Mb == 1 and rows.L == plan.L and skip_flat:
         return _scan_rows(plan, road, z0, out, consume)
     if consume is not None:
         Y = _scan_outputs(plan, road, z0, skip_flat, out)
@@ -1206,6 +1215,7 @@ def _scan_rows(plan: ScanPlan, road: GridRoad, z0=None, out=None, consume=None,
             miss = ~hit
             misses = (eb[miss], ek[miss],
                       _kick_outputs(_kick_response(delta[miss], plan), epos[miss]))
+    rdot = _rows_rdot_terms(plan, road) if np.any(plan.Dd) else None
     C = _scratch("C", (B, nb, ns))        # c_k at each block start: c_k+1 = Φ^L c_k + W_k
     tmp = _scratch("tmp", (B, ns))
     FLt = np.ascontiguousarray(plan.PhiL0.T)
@@ -1239,19 +1249,48 @@ def _scan_rows(plan: ScanPlan, road: GridRoad, z0=None, out=None, consume=None,
                     else:
                         prod[hr] += dY
             bb, kb = rows.road[r0:r1] - b0, rows.block[r0:r1]
-            for q in range(p):
-                Yg[q, bb, kb] += prod[:, q * L:(q + 1) * L]
+            Yg[:, bb, kb] += prod.reshape(-1, p, L).transpose(1, 0, 2)
+            if rdot is not None:    # ṙ by central differences across the block edges
+                half = plan.half_T[0, j][:, None]                        # (p, 1)
+                X = rows.X[r0:r1]
+                nxt, prv = kb >= 1, kb < nb - 1
+                Yg[:, bb[nxt], kb[nxt] - 1, L - 1] += half * X[nxt, 0]
+                Yg[:, bb[prv], kb[prv] + 1, 0] -= half * X[prv, L - 1]
         if misses is not None:
             sel = (misses[0] >= b0) & (misses[0] < b1)
             if sel.any():
                 for q in range(p):
                     np.add.at(Yg[q], (misses[0][sel] - b0, misses[1][sel]),
                               misses[2][sel][:, q * L:(q + 1) * L])
+        if rdot is not None:        # the ends, kinks and steps (GridRoad.rdot_terms)
+            rb, rk, val = rdot
+            sel = (rb >= b0) & (rb < b1)
+            flat = Yg.reshape(p, b1 - b0, nb * L)
+            np.add.at(flat, (slice(None), rb[sel] - b0, rk[sel]), val[sel].T)
         if consume is not None:
             consume(b0, b1, np.moveaxis(Yg.reshape(p, b1 - b0, nb * L)[:, :, :N1], 0, 2))
     if consume is None:
         return np.moveaxis(Y.reshape(p, B, nb * L)[:, :, :N1], 0, 2)
     return None
+
+
+def _rows_rdot_terms(plan: ScanPlan, road: GridRoad):
+    """ṙ feedthrough of block rows outside the blocks' own products and the block edges
+    next to stored rows: (road, k, (n, p) values) — the sparse terms of
+    :meth:`GridRoad.rdot_terms` and the central differences at t_0 and t_N, which use
+    s_−1 = s_0 and s_N+1 = s_N."""
+    B, N1, m = road.shape
+    N = N1 - 1
+    half = plan.half_T[0]                                        # (m, p)
+    allb = np.arange(B)
+    s0, sN = road.s0, road._samples(allb, np.full(B, N))
+    rb, rk, rj, rv = road.rdot_terms()
+    Dd = plan.Dd[0]                                              # (p, m)
+    roads = [rb, allb, allb]
+    ks = [rk, np.zeros(B, int), np.full(B, N)]
+    # row 0: −½ s_0 / dt (s_−1 = s_0); row N: +½ s_N / dt (s_N+1 = s_N)
+    vals = [Dd[:, rj].T * rv[:, None], -(s0 @ half), sN @ half]
+    return np.concatenate(roads), np.concatenate(ks), np.concatenate(vals)
 
 
 def _kick_carries(plan: ScanPlan, road: GridRoad, nb: int, W: np.ndarray):

@@ -51,6 +51,7 @@ import importlib
 import os
 import sys
 import time
+import warnings
 from typing import Callable, Mapping, Sequence
 
 import numpy as np
@@ -498,9 +499,10 @@ def model_stack(system, param_sets: Sequence[Mapping[str, float]], outputs=None)
         r, i = np.argwhere(bad)[0]
         check_parameters(system, param_sets[r])      # raises the precise message
         raise ValueError(f"parameter {names[i]!r} = {table[r, i]} of set {r} is invalid")
-    Ms, Cs, Ks, Brs, Brds, outs = [], [], [], [], [], []
+    Ms, Cs, Ks, Brs, Brds, Gs, outs = [], [], [], [], [], [], []
     for vals in table:
-        M, C, K, B_r, B_rdot, _G, out_rows, _pos = fn(list(vals))
+        M, C, K, B_r, B_rdot, G, out_rows, _pos = fn(list(vals))
+        Gs.append(G)
         Ms.append(M)
         Cs.append(C)
         Ks.append(K)
@@ -510,7 +512,7 @@ def model_stack(system, param_sets: Sequence[Mapping[str, float]], outputs=None)
     n, m = len(system.coordinate_names), len(system.input_names)
     st = lambda L, shape: np.asarray(L, float).reshape((len(L),) + shape)  # noqa: E731
     stack = {"M": st(Ms, (n, n)), "C": st(Cs, (n, n)), "K": st(Ks, (n, n)),
-             "B_r": st(Brs, (n, m)), "B_rdot": st(Brds, (n, m)),
+             "B_r": st(Brs, (n, m)), "B_rdot": st(Brds, (n, m)), "G": st(Gs, (n,)),
              "coordinates": list(system.coordinate_names), "inputs": list(system.input_names)}
     sizes = {"q": n, "q_dot": n, "q_ddot": n, "r": m, "r_dot": m}
     wanted = None if outputs is None else set(outputs)
@@ -730,22 +732,50 @@ _JOB: _Job | None = None
 def _run_chunk(i0: int, i1: int) -> pd.DataFrame:
     job = _JOB
     cases = job.cases.iloc[i0:i1]
+    B = len(cases)
     t = np.arange(job.n_steps + 1) * job.dt
+    static = {w: np.full(B, job.model.outputs[o].static) for w, o in job.tyres.items()}
     if job.param_cols:
-        return _reduce(job, cases, _chunk_params(job, cases), t)
-    if job.road is None and job.reducers:      # reduce each cache-sized group of roads
-        metrics = {f"{name}_{r}": np.empty(len(cases)) for name in job.outputs
-                   for r in job.reducers}
+        Y, static = _chunk_params(job, cases)
+    elif job.road is None and job.reducers:      # reduce each cache-sized group of roads
+        groups = []
 
         def consume(b0, b1, y):
-            for key, value in _metrics(job, y, t).items():
-                metrics[key][b0:b1] = value
+            groups.append((b0, b1, _metrics(job, y, t), _tyre_minima(job, y)))
         _chunk_roads(job, cases, consume)
-        out = cases.reset_index(drop=True).copy()
-        for key, value in metrics.items():
-            out[key] = value
-        return out
-    return _reduce(job, cases, _chunk_roads(job, cases), t)
+        metrics = {k: np.empty(B) for k in groups[0][2]}
+        minima = {w: np.empty(B) for w in job.tyres}
+        for b0, b1, mt, mn in groups:
+            for k, v in mt.items():
+                metrics[k][b0:b1] = v
+            for w, v in mn.items():
+                minima[w][b0:b1] = v
+        return _frame(job, cases, metrics, minima, static, t)
+    else:
+        Y = _chunk_roads(job, cases)
+    metrics = _metrics(job, Y, t) if job.reducers else Y
+    return _frame(job, cases, metrics, _tyre_minima(job, Y), static, t)
+
+
+def _tyre_minima(job, Y) -> dict:
+    """{wheel: (B,) minimum dynamic tyre force (N)} from the tyre-force columns of Y."""
+    return {w: Y[:, :, job.columns.index(o)].min(axis=1) for w, o in job.tyres.items()}
+
+
+def _frame(job, cases, metrics, minima, static, t) -> pd.DataFrame:
+    """The chunk's rows: case columns, metrics (or the long time series), tyre check."""
+    out = _reduce(job, cases, metrics, t)
+    if job.tyres:
+        totals = np.stack([static[w] + minima[w] for w in job.tyres], axis=1)   # (B, wheels)
+        total = totals.min(axis=1)
+        names = np.array([" ".join(w for w, on in zip(job.tyres, row) if on)
+                          for row in totals < 0])
+        if not job.reducers:                          # long format: repeat per time step
+            reps = len(out) // len(cases)
+            total, names = np.repeat(total, reps), np.repeat(names, reps)
+        out["min_tyre_force_N"] = total
+        out["wheels_lifting"] = names
+    return out
 
 
 def _road_args(job, cases):
@@ -760,12 +790,12 @@ def _road_args(job, cases):
 def _chunk_roads(job, cases, consume=None):
     if job.road is not None:       # one fixed road for every case: nothing to batch
         road = job.road
-        return np.repeat(simulate_roads(job.model, road, job.outputs, job.x0), len(cases), 0)
+        return np.repeat(simulate_roads(job.model, road, job.columns, job.x0), len(cases), 0)
     args = _road_args(job, cases)
     if np.isnan(args["speed"]).any():
         raise ValueError("cases need a 'speed' column (m/s) to drive the road layout, or "
                          "pass road=<knots DataFrame> for one fixed road")
-    plan = _simulate._plan(job.model, job.dt, job.outputs)
+    plan = _simulate._plan(job.model, job.dt, job.columns)
     road = road_batch(job.model, job.left, job.right, profile=job.profile, t_end=job.t_end,
                       dt=job.dt, x_start=job.x_start, lead_time=job.lead_time, block=plan.L,
                       **args)
@@ -776,17 +806,23 @@ def _chunk_roads(job, cases, consume=None):
 
 
 def _chunk_params(job, cases):
+    """(Y (B, N+1, columns), {wheel: (B,) static tyre force}) of a chunk of parameter sets."""
     base = dict(job.base_params)
     psets = [{**base, **{k: float(v) for k, v in row.items()}}
              for row in cases[job.param_cols].to_dict("records")]
-    stack = model_stack(job.system, psets, job.outputs)
-    plan = plan_stack(stack, job.dt, job.outputs, block=32)
+    stack = model_stack(job.system, psets, job.columns)
+    plan = plan_stack(stack, job.dt, job.columns, block=32)
+    static = {}
+    if job.tyres:           # the preload moves with the parameters: q0 = K⁻¹ G per set
+        q0 = np.linalg.solve(stack["K"], stack["G"][..., None])[..., 0]
+        static = {w: np.einsum("bn,bn->b", stack["outputs"][o]["q"], q0)
+                  for w, o in job.tyres.items()}
     road_cols = [c for c in ROAD_COLUMNS if c in cases]
     if job.road is not None and not road_cols:
         road = _road_from_knots(job.model, job.road, job.n_steps, job.dt)
-        return simulate_models(plan, road, job.x0)
+        return simulate_models(plan, road, job.x0), static
     # one road per distinct road setting in the chunk
-    Y = np.empty((len(cases), job.n_steps + 1, len(job.outputs)))
+    Y = np.empty((len(cases), job.n_steps + 1, len(job.columns)))
     keys = cases[road_cols].to_numpy(float) if road_cols else np.zeros((len(cases), 0))
     uniq, inv = np.unique(keys, axis=0, return_inverse=True)
     inv = inv.reshape(-1)
@@ -798,7 +834,7 @@ def _chunk_params(job, cases):
                           lead_time=job.lead_time, **args)
         sub = _subplan(plan, idx)
         Y[idx] = simulate_models(sub, road, job.x0)
-    return Y
+    return Y, static
 
 
 def _subplan(plan, idx):
@@ -814,16 +850,19 @@ def _road_from_knots(model, knots, n_steps, dt):
     return _simulate.grid_road(kn, n_steps, dt)
 
 
-def _reduce(job, cases, Y, t):
+def _reduce(job, cases, metrics, t):
+    """Case columns plus ``metrics`` ({name: (B,)}), or, without reducers, the time series
+    Y (B, N+1, ·) of the requested outputs in long format (one row per case and time)."""
     out = cases.reset_index(drop=True).copy()
-    if not job.reducers:            # long format: one row per case and time
-        B, N1, p = Y.shape
+    if not job.reducers:
+        Y = metrics
+        B, N1, _ = Y.shape
         long = out.loc[np.repeat(np.arange(B), N1)].reset_index(drop=True)
         long.insert(len(long.columns), "t", np.tile(t, B))
         for c, name in enumerate(job.outputs):
             long[name] = Y[:, :, c].reshape(-1)
         return long
-    for key, value in _metrics(job, Y, t).items():
+    for key, value in metrics.items():
         out[key] = value
     return out
 
@@ -847,7 +886,7 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
           profile: Profile | None = None, road: pd.DataFrame | None = None,
           system=None, x0=None, x_start: float = 0.0, lead_time: float = 0.0,
           chunk: int | None = None, workers: int | None = None,
-          progress: bool | None = None) -> pd.DataFrame:
+          progress: bool | None = None, check_tyres: bool = True) -> pd.DataFrame:
     """Simulate many cases of one model and reduce each run to a few numbers.
 
     Parameters
@@ -877,14 +916,17 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
         taking an equal share of the chunks (threads where fork is unavailable); default:
         all cores when the first chunk says the rest would take more than 0.2 s.
     progress : show a progress line (default: only when the sweep runs longer than 3 s).
+    check_tyres : for a model with gravity and tyre-force outputs (every model in
+        ``bumplib.models``), also compute the tyre forces and add the columns
+        ``min_tyre_force_N`` (the smallest total tyre force, static + dynamic, of any wheel
+        over the run) and ``wheels_lifting`` (the inputs whose tyre force becomes tensile,
+        space-separated, "" if none), with one :class:`~bumplib.simulate.WheelLiftWarning`
+        for the sweep when any case lifts a wheel: the linear result is not physical there.
+        It costs one more output column per wheel; ``False`` skips it.
 
     Returns
     -------
     DataFrame, one row per case: the case's columns, then ``<output>_<reducer>`` columns.
-
-    Unlike :func:`bumplib.simulate`, a sweep does not warn about wheel lift: add the
-    dynamic tyre-force outputs with the ``min`` reducer and compare them with the static
-    loads (``model.outputs[name].static``) if the cases may lift a wheel.
 
     Large studies: see the module docstring for running pieces of ``cases`` on a Dask
     cluster.
@@ -916,7 +958,10 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
     if road is not None and any(c in df for c in ROAD_COLUMNS):
         raise ValueError("road= is one fixed road; cases cannot also set speed/scales")
     chunk = int(chunk or (32 if param_cols else 64))
-    _JOB = _Job(model=model, cases=df, outputs=outputs, reducers=reducers, t_end=t_end,
+    tyres = dict(model.tyre_forces) if check_tyres and model.gravity is not None else {}
+    columns = outputs + [o for o in tyres.values() if o not in outputs]
+    _JOB = _Job(model=model, cases=df, outputs=outputs, columns=columns, tyres=tyres,
+                reducers=reducers, t_end=t_end,
                 dt=dt, n_steps=n_steps, left=left, right=right, profile=profile, road=road,
                 system=system, base_params=base_params, param_cols=param_cols, x0=x0,
                 x_start=x_start, lead_time=lead_time)
@@ -942,7 +987,26 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
     finally:
         bar.close()
         _JOB = None
-    return pd.concat(parts, ignore_index=True)
+    res = pd.concat(parts, ignore_index=True)
+    if tyres:
+        _warn_wheel_lift(model, res, len(df))
+    return res
+
+
+def _warn_wheel_lift(model, res, n_cases):
+    lifting = res["wheels_lifting"].to_numpy() != ""
+    if "t" in res.columns:                       # long format: one flag per case
+        lifting = lifting.reshape(n_cases, -1)[:, 0]
+        worst = res["min_tyre_force_N"].to_numpy().reshape(n_cases, -1)[:, 0]
+    else:
+        worst = res["min_tyre_force_N"].to_numpy()
+    if lifting.any():
+        wheels = sorted(set(" ".join(res["wheels_lifting"]).split()))
+        warnings.warn(
+            f"{model.name}: {int(lifting.sum())} of {n_cases} cases lift a wheel "
+            f"({', '.join(wheels)}; lowest total tyre force {worst.min():.0f} N): the linear "
+            "result is not physical there — see the columns wheels_lifting and "
+            "min_tyre_force_N", _simulate.WheelLiftWarning, stacklevel=3)
 
 
 def _star_chunk(bounds):

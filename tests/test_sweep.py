@@ -6,6 +6,7 @@ relative (per column, relative to the column's largest value), including rectang
 assertions here: the speed is measured by ``benchmarks/simulate.py``.
 """
 import importlib
+import warnings
 
 import numpy as np
 import pandas as pd
@@ -219,6 +220,24 @@ def test_road_batch_samples_are_the_profile_heights(car, block):
                                   road.s[bb.ravel(), kk.ravel(), jj.ravel()])
 
 
+@pytest.mark.parametrize("t_end", [2.0, 2.495])       # N + 1 = 2496 = 39 blocks of 64
+def test_block_rows_with_road_rate_outputs(car, t_end):
+    """Tyre forces and wheel accelerations feel ṙ directly: central differences across
+    block edges, kinks between grid points and both ends of the run."""
+    vd = bl.roads.sequence(bl.roads.half_sine(0.1, 0.7).components[0].shape, [0.9, 1.62])
+    right = bl.roads.rectangle(0.04, 0.33, x0=2.0001) + bl.roads.haversine(0.05, 0.6, x0=3.1)
+    speeds = np.array([5.0, 6.25, 7.777])
+    road = SW.road_batch(car, vd, right, speed=speeds, t_end=t_end, x_start=1.0)
+    assert np.all(road.s0[:, 0] > 0)                      # the run starts on a bump
+    outs = ["tyre_1L", "Z_1L_ddot", "Z_2R_ddot", "Z_a_ddot"]
+    x0 = np.random.default_rng(5).normal(size=16) * 1e-3
+    Y = SW.simulate_roads(car, road, outs, x0=x0)
+    for b in range(3):
+        own = SW.grid_road_knots(road, b, car.inputs)
+        close(Y[b], S.simulate_reference(car, own, t_end=t_end, outputs=outs, x0=x0,
+                                         check_tyres=False))
+
+
 def test_block_rows_merge_sums_shared_blocks_and_checks_order():
     L, B, m, nb = 4, 2, 2, 3
     X = np.arange(16.0).reshape(4, L)
@@ -314,13 +333,38 @@ def test_sweep_parameters_and_grid(qc):
                                                              "p2p": lambda y, t: np.ptp(y, 1)},
                    t_end=2.0, road=knots, system=bl.models.quarter_car.system(), workers=1,
                    chunk=3)
-    assert len(res) == 4 and list(res.columns[-2:]) == ["z_s_ddot_peak", "z_s_ddot_p2p"]
+    assert list(res.columns) == ["k_s", "c_s", "z_s_ddot_peak", "z_s_ddot_p2p",
+                                 "min_tyre_force_N", "wheels_lifting"]
     p0 = bl.load_params("quarter_car")
     for _, row in res.iterrows():
         m = bl.models.quarter_car.build(p0.replace(k_s=row.k_s, c_s=row.c_s))
-        one = bl.simulate(m, knots, t_end=2.0, outputs=["z_s_ddot"])["z_s_ddot"]
-        assert row.z_s_ddot_peak == pytest.approx(one.abs().max(), rel=1e-10)
-        assert row.z_s_ddot_p2p == pytest.approx(np.ptp(one), rel=1e-10)
+        one = bl.simulate(m, knots, t_end=2.0, outputs=["z_s_ddot", "tyre_force"])
+        assert row.z_s_ddot_peak == pytest.approx(one.z_s_ddot.abs().max(), rel=1e-10)
+        assert row.z_s_ddot_p2p == pytest.approx(np.ptp(one.z_s_ddot), rel=1e-10)
+        # the static preload of each parameter set, plus the dynamic minimum
+        total = m.outputs["tyre_force"].static + one.tyre_force.min()
+        assert row.min_tyre_force_N == pytest.approx(total, rel=1e-10)
+        assert row.wheels_lifting == ""
+
+
+def test_sweep_reports_wheel_lift_as_simulate_does(qc):
+    prof = bl.roads.haversine(0.08, 1.0, x0=1.0)
+    speeds = np.array([1.0, 3.0, 6.0, 9.0, 12.0])       # lifts from 9 m/s on
+    with pytest.warns(bl.WheelLiftWarning, match=r"cases lift a wheel \(r;"):
+        res = bl.sweep(qc, {"speed": speeds}, outputs=["z_s"], t_end=3.0, profile=prof)
+    for V, row in zip(speeds, res.itertuples()):
+        knots = bl.roads.wheel_inputs(qc, profile=prof, speed=V, t_end=3.0)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", bl.WheelLiftWarning)
+            one = bl.simulate(qc, knots, t_end=3.0, outputs=["tyre_force"])
+        lift = one.attrs["wheel_lift"]
+        assert (row.wheels_lifting == "r") == bool(lift)
+        total = qc.outputs["tyre_force"].static + one.tyre_force.min()
+        assert row.min_tyre_force_N == pytest.approx(total, rel=1e-9)
+    assert res.wheels_lifting.tolist().count("r") not in (0, len(speeds))   # both kinds
+    quiet = bl.sweep(qc, {"speed": speeds}, outputs=["z_s"], t_end=3.0, profile=prof,
+                     check_tyres=False)
+    assert list(quiet.columns) == ["speed", "z_s_peak"]
 
 
 def test_sweep_speeds_and_parameters_together(qc):
@@ -348,7 +392,9 @@ def test_sweep_in_two_processes_equals_one(car):
 def test_sweep_long_format_without_reducer(qc):
     res = bl.sweep(qc, {"speed": [5.0, 6.0]}, outputs=["z_s"], reducer=None, t_end=1.0,
                    profile=bl.roads.half_sine(0.05, 1.0, x0=0.2))
-    assert list(res.columns) == ["speed", "t", "z_s"] and len(res) == 2 * 1001
+    assert list(res.columns) == ["speed", "t", "z_s", "min_tyre_force_N",
+                                 "wheels_lifting"] and len(res) == 2 * 1001
+    assert (res.groupby("speed").min_tyre_force_N.nunique() == 1).all()   # one per case
 
 
 def test_sweep_errors_say_what_to_do(qc, car):

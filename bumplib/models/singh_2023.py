@@ -576,7 +576,10 @@ def run_case(model, height: float, speed_kmh: float, shape: str = "arc",
 
 def _sweep_one_height(model, height, speeds_kmh, shape, length, dt, settle, outputs,
                       reducer, both_tracks=True):
-    """One :func:`bumplib.sweeps.sweep` over the speeds for one bump; common t_end (s)."""
+    """One :func:`bumplib.sweeps.sweep` over the speeds for one bump; common t_end (s).
+
+    Without the sweep's own wheel-lift check: :func:`run_cases` reports lift-off per case
+    (:func:`lift_messages`), and :func:`peak_ratios` runs at a reference height only."""
     from ..sweeps import sweep
 
     prof = bump(shape, height, length)
@@ -586,7 +589,7 @@ def _sweep_one_height(model, height, speeds_kmh, shape, length, dt, settle, outp
     return sweep(model, {"speed": [_roads.kmh(v) for v in speeds_kmh]}, outputs=list(outputs),
                  reducer=reducer, t_end=t_end, dt=dt, left=prof,
                  right=prof if both_tracks else None, lead_time=LEAD_TIME, workers=1,
-                 progress=False)
+                 progress=False, check_tyres=False)
 
 
 def lift_messages(model, tyre_forces: pd.DataFrame) -> list:
