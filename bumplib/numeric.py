@@ -209,6 +209,38 @@ def _lambdified(system):
     return fn
 
 
+_FLAT_CACHE: dict[int, object] = {}
+
+
+def lambdified_flat(system):
+    """``(f, layout)``: every entry of M, C, K, B_r, B_rdot, G and the output rows as one
+    flat list of scalar expressions, lambdified once (cse=True); cached per system.
+
+    ``f([p_1, …, p_P])`` takes numbers or equal-length arrays (one value per parameter
+    set) and returns one number or array per entry, so many parameter sets cost one call.
+    ``layout`` lists ``(name, shape)`` in order; output rows are named ``(output, group)``.
+    """
+    key = id(system)
+    hit = _FLAT_CACHE.get(key)
+    if hit is not None and hit[0] is system:
+        return hit[1]
+    import sympy as sm
+
+    mats = system.matrices()
+    outs = system.output_rows()
+    parts = [("M", mats.M), ("C", mats.C), ("K", mats.K), ("B_r", mats.B_r),
+             ("B_rdot", mats.B_rdot), ("G", mats.G)]
+    parts += [((o, g), outs[o][g]) for o in outs for g in OUTPUT_GROUPS]
+    layout, flat = [], []
+    for name, expr in parts:
+        m = sm.Matrix(expr) if not isinstance(expr, sm.MatrixBase) else expr
+        layout.append((name, m.shape))
+        flat.extend(m)
+    fn = sm.lambdify([system.parameters], flat, modules="numpy", cse=True)
+    _FLAT_CACHE[key] = (system, (fn, layout))
+    return fn, layout
+
+
 def check_parameters(system, params: Mapping[str, float], strict: bool = True) -> list:
     """Validate a parameter mapping against a system: names, finiteness, signs by kind."""
     names = [s.name for s in system.parameters]

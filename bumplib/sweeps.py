@@ -477,11 +477,11 @@ def model_stack(system, param_sets: Sequence[Mapping[str, float]], outputs=None)
 
     Returns a dict with M, C, K, B_r, B_rdot (B, n, ·) and ``outputs``: name -> rows dict
     of stacked arrays, plus coordinates and inputs — what :func:`plan_stack` needs.  One
-    call of the cached lambdified function per set; no LinearModel objects are built.
+    call of the cached, flat lambdified function for all sets (each entry evaluated on an
+    array of the sets' parameter values); no LinearModel objects are built.
     """
-    from .numeric import OUTPUT_GROUPS, _lambdified, check_parameters
+    from .numeric import OUTPUT_GROUPS, check_parameters, lambdified_flat
 
-    fn = _lambdified(system)
     names = [s.name for s in system.parameters]
     param_sets = list(param_sets)
     if not param_sets:
@@ -499,27 +499,24 @@ def model_stack(system, param_sets: Sequence[Mapping[str, float]], outputs=None)
         r, i = np.argwhere(bad)[0]
         check_parameters(system, param_sets[r])      # raises the precise message
         raise ValueError(f"parameter {names[i]!r} = {table[r, i]} of set {r} is invalid")
-    Ms, Cs, Ks, Brs, Brds, Gs, outs = [], [], [], [], [], [], []
-    for vals in table:
-        M, C, K, B_r, B_rdot, G, out_rows, _pos = fn(list(vals))
-        Gs.append(G)
-        Ms.append(M)
-        Cs.append(C)
-        Ks.append(K)
-        Brs.append(B_r)
-        Brds.append(B_rdot)
-        outs.append(out_rows)
+    fn, layout = lambdified_flat(system)
+    B = len(table)
+    flat = np.empty((sum(r * c for _, (r, c) in layout), B))
+    for i, v in enumerate(fn([table[:, j] for j in range(len(names))])):
+        flat[i] = v                     # an array over the sets, or a constant entry
+    arrays, at = {}, 0
+    for name, (r, c) in layout:
+        arrays[name] = flat[at:at + r * c].T.reshape(B, r, c)
+        at += r * c
     n, m = len(system.coordinate_names), len(system.input_names)
-    st = lambda L, shape: np.asarray(L, float).reshape((len(L),) + shape)  # noqa: E731
-    stack = {"M": st(Ms, (n, n)), "C": st(Cs, (n, n)), "K": st(Ks, (n, n)),
-             "B_r": st(Brs, (n, m)), "B_rdot": st(Brds, (n, m)), "G": st(Gs, (n,)),
-             "coordinates": list(system.coordinate_names), "inputs": list(system.input_names)}
+    stack = {k: np.ascontiguousarray(arrays[k]) for k in ("M", "C", "K", "B_r", "B_rdot")}
+    stack.update(G=arrays["G"].reshape(B, n), coordinates=list(system.coordinate_names),
+                 inputs=list(system.input_names))
     sizes = {"q": n, "q_dot": n, "q_ddot": n, "r": m, "r_dot": m}
     wanted = None if outputs is None else set(outputs)
     stack["outputs"] = {
-        name: {g: np.asarray([np.asarray(o[i][gi], float).reshape(-1) for o in outs])
-               .reshape(len(outs), sizes[g]) for gi, g in enumerate(OUTPUT_GROUPS)}
-        for i, name in enumerate(system.outputs) if wanted is None or name in wanted}
+        name: {g: arrays[(name, g)].reshape(B, sizes[g]) for g in OUTPUT_GROUPS}
+        for name in system.outputs if wanted is None or name in wanted}
     return stack
 
 
