@@ -932,11 +932,24 @@ class ScanPlan:
             L, p, m = self.L, self.p, self.m
             Tq = self.Tw[0].reshape(m, L, L, p).transpose(0, 1, 3, 2).reshape(m, L, p * L)
             self._rows_T = (np.ascontiguousarray(Tq), np.ascontiguousarray(self.Wcw[0]))
-            self.P_out = np.ascontiguousarray(
-                self.P[0].reshape(self.ns, L, p).transpose(2, 0, 1))     # (p, ns, L)
-            self.P_flat = np.ascontiguousarray(self.P_out.transpose(1, 0, 2)).reshape(
-                self.ns, p * L)                                          # (ns, p L)
         return self._rows_T
+
+    @property
+    def P_out(self):
+        """(p, ns, L): :attr:`P` of the one model per output column (free response C_q Φ^j)."""
+        if getattr(self, "_P_out", None) is None:
+            L, p = self.L, self.p
+            self._P_out = np.ascontiguousarray(
+                self.P[0].reshape(self.ns, L, p).transpose(2, 0, 1))
+        return self._P_out
+
+    @property
+    def P_flat(self):
+        """(ns, p L): :attr:`P_out` side by side, columns (output, position)."""
+        if getattr(self, "_P_flat", None) is None:
+            self._P_flat = np.ascontiguousarray(self.P_out.transpose(1, 0, 2)).reshape(
+                self.ns, self.p * self.L)
+        return self._P_flat
 
     @staticmethod
     def _taylor_terms(A, B, dt, max_terms=40):
@@ -1338,8 +1351,8 @@ def _event_kicks(plan: ScanPlan, road: GridRoad, nb: int, W: np.ndarray):
     """Kinks/jumps between grid points as state kicks: added to the carries W in place.
 
     Returns (road, block, dY, first) for :func:`_add_kicks` (dY: (E, L p) outputs of the
-    kicked blocks; first: None when no two kicks share a block, else the index of each
-    block's first kick), or None without events.
+    kicked blocks, columns (position, output); first: None when no two kicks share a
+    block, else the index of each block's first kick), or None without events.
     """
     Mb, L, ns, p = plan.Mb, plan.L, plan.ns, plan.p
     ev = road.events
@@ -1347,41 +1360,33 @@ def _event_kicks(plan: ScanPlan, road: GridRoad, nb: int, W: np.ndarray):
     if not E:
         return None
     if Mb == 1:
-        bi = ev["road"]
-        mi = np.zeros(E, int)
-        k, j, h, dsl, djp = ev["k"], ev["input"], ev["h"], ev["dslope"], ev["djump"]
-    else:   # every model sees every event of the one road
-        bi = np.repeat(np.arange(Mb), E)
-        mi = bi
-        k, j, h, dsl, djp = (np.tile(ev[key], Mb) for key in
-                             ("k", "input", "h", "dslope", "djump"))
-    delta = plan.event_forcing(h, j, dsl, djp, mi)             # (E', ns)
+        bi, blk, pos, delta, _ = _kick_carries(plan, road, nb, W)
+        dY = _kick_outputs(_kick_response(delta, plan), pos)           # columns (q, j)
+        dY = dY.reshape(E, p, L).transpose(0, 2, 1).reshape(E, L * p)
+        ukey, first = np.unique(bi * nb + blk, return_index=True)
+        return bi, blk, dY, (None if ukey.size == E else first)
+    # one road, many models: every model sees every event of the road
+    bi = np.repeat(np.arange(Mb), E)
+    k, j, h, dsl, djp = (np.tile(ev[key], Mb) for key in ("k", "input", "h", "dslope", "djump"))
+    delta = plan.event_forcing(h, j, dsl, djp, bi)                       # (E', ns)
     blk, pos = k // L, k % L
     # a kick δ at block position i: Φ^(L−1−i) δ into the carry, C Φ^(j−1−i) δ into
     # the block's outputs j > i; computed per position (slices, no gathers)
     order = np.argsort(pos, kind="stable")
-    bi, blk, pos, mi, delta = bi[order], blk[order], pos[order], mi[order], delta[order]
-    cuts = np.flatnonzero(np.r_[True, pos[1:] != pos[:-1], True])
+    bi, blk, pos, delta = bi[order], blk[order], pos[order], delta[order]
+    cuts = np.flatnonzero(np.diff(pos, prepend=-1, append=L))
     dW = np.empty((delta.shape[0], ns))
     dY = np.empty((delta.shape[0], L * p))
     for a, b in zip(cuts[:-1], cuts[1:]):
-        i = pos[a]
-        if Mb == 1:
-            dW[a:b] = delta[a:b] @ plan.FpT_rev0[i]
-            dY[a:b] = delta[a:b] @ plan.Q[0, i]
-        else:
-            mm = mi[a:b]
-            dW[a:b] = np.einsum("en,emn->em", delta[a:b], plan.Fp[mm, L - 1 - i])
-            dY[a:b] = np.einsum("en,enq->eq", delta[a:b], plan.Q[mm, i])
-    key = bi * nb + blk
-    ukey, first = np.unique(key, return_index=True)
-    if ukey.size == key.size:                          # one event per block: plain adds
+        i, mm = pos[a], bi[a:b]
+        dW[a:b] = np.einsum("en,emn->em", delta[a:b], plan.Fp[mm, L - 1 - i])
+        dY[a:b] = np.einsum("en,enq->eq", delta[a:b], plan.Q[mm, i])
+    ukey, first = np.unique(bi * nb + blk, return_index=True)
+    if ukey.size == bi.size:                           # one event per block: plain adds
         W[bi, blk] += dW
-        ev_Y = (bi, blk, dY, None)
-    else:
-        np.add.at(W, (bi, blk), dW)
-        ev_Y = (bi, blk, dY, first)
-    return ev_Y
+        return bi, blk, dY, None
+    np.add.at(W, (bi, blk), dW)
+    return bi, blk, dY, first
 
 
 def _add_kicks(Y, ev_Y, cols):

@@ -911,7 +911,7 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
         sweeps with reducers reduce a few roads at a time, inside the CPU cache).
     workers : processes (each with one BLAS thread): this one and forked copies, each
         taking an equal share of the chunks (threads where fork is unavailable); default:
-        all cores when the first chunk says the rest would take more than 0.2 s.
+        all cores when the first chunk says the rest would take more than about 1 s.
     progress : show a progress line (default: only when the sweep runs longer than 3 s).
     check_tyres : for a model with gravity and tyre-force outputs (every model in
         ``bumplib.models``), also compute the tyre forces and add the columns
@@ -973,7 +973,7 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
             est = (time.perf_counter() - t0) * len(rest)
             cores = _available_cores()
             if workers is None:
-                workers = cores if (est > 0.2 and cores > 1) else 1
+                workers = cores if (est > 1.0 and cores > 1) else 1
             workers = max(1, min(int(workers), len(rest) or 1))
             if workers > 1 and rest:
                 parts += _run_parallel(rest, workers, bar, bounds[0][1])
