@@ -6,6 +6,7 @@ relative (per column, relative to the column's largest value), including rectang
 assertions here: the speed is measured by ``benchmarks/simulate.py``.
 """
 import importlib
+import os
 import warnings
 
 import numpy as np
@@ -387,6 +388,29 @@ def test_sweep_in_two_processes_equals_one(car):
     one = bl.sweep(car, cases, workers=1, **kw)
     two = bl.sweep(car, cases, workers=2, **kw)
     pd.testing.assert_frame_equal(one, two, rtol=1e-12)
+
+
+def test_sweep_in_threads_where_fork_is_missing(car, monkeypatch):
+    left, right = scaled_layout(1.0, 1.0)
+    cases = pd.DataFrame({"speed": np.linspace(5, 10, 7)})
+    kw = dict(outputs=["Z_a_ddot"], t_end=2.0, left=left, right=right, chunk=2)
+    one = bl.sweep(car, cases, workers=1, **kw)
+    monkeypatch.setattr(SW, "_fork_ok", lambda: False)
+    pd.testing.assert_frame_equal(one, bl.sweep(car, cases, workers=2, **kw), rtol=1e-12)
+
+
+def test_an_error_in_a_worker_process_reaches_the_caller(car):
+    left, right = scaled_layout(1.0, 1.0)
+    cases = pd.DataFrame({"speed": np.linspace(5, 10, 8)})
+
+    def fails_late(y, t):                     # only the second half runs in the child
+        if y.shape[0] and SW._JOB is not None and os.getpid() != parent:
+            raise RuntimeError("reducer failed in the child")
+        return y.max(axis=1)
+    parent = os.getpid()
+    with pytest.raises(RuntimeError, match="reducer failed in the child"):
+        bl.sweep(car, cases, outputs=["Z_a_ddot"], reducer=fails_late, t_end=1.0, left=left,
+                 right=right, chunk=2, workers=2)
 
 
 def test_sweep_long_format_without_reducer(qc):
