@@ -596,7 +596,9 @@ class GridRoad:
 
     Attributes
     ----------
-    s : array (B, N+1, m)  road just after each grid time t_k = k dt (m)
+    s : array (B, N+1, m)  road just after each grid time t_k = k dt (m); for a road given
+        as ``rows`` (:class:`BlockRows`, only the blocks near bumps) built on first use
+    shape : (B, N+1, m)
     rdot_end : array (B, m)  road slope just before t_N (m/s)
     events : dict of arrays, one entry per event: ``road`` (batch index), ``k`` (the grid
         interval [t_k, t_k+1] holding it), ``input`` (column), ``h`` = t_k+1 − τ (s, in
@@ -605,8 +607,7 @@ class GridRoad:
         t_k+1 is an event of interval k with h = 0; kinks on the grid need no event.
     """
 
-    def __init__(self, s, dt, rdot_end=None, events=None, windows=None, rows=None,
-                 shape=None):
+    def __init__(self, s, dt, rdot_end=None, events=None, rows=None, shape=None):
         if s is None:                       # samples given as block rows (see BlockRows)
             if rows is None or shape is None:
                 raise ValueError("GridRoad needs samples s or block rows with their shape")
@@ -625,7 +626,6 @@ class GridRoad:
         ev = events or {}
         self.events = {key: np.asarray(ev.get(key, ()), int if key in keys[:3] else float)
                        for key in keys}
-        self.windows = windows      # optional (road, input, k_lo, k_hi): s is 0 outside
 
     @property
     def s(self):
@@ -642,18 +642,6 @@ class GridRoad:
             return self.rows.values(np.repeat(np.arange(B), m), np.zeros(B * m, int),
                                     np.tile(np.arange(m), B)).reshape(B, m)
         return self._s[:, 0]
-
-    def active_blocks(self, L, nb):
-        """(B, m, nb) bool: blocks of L samples where an input may be non-zero, or None."""
-        if self.windows is None:
-            return None
-        r, j, lo, hi = (np.asarray(a, int) for a in self.windows)
-        B, _, m = self.shape
-        mark = np.zeros((B, m, nb + 1), int)
-        ok = hi >= lo
-        np.add.at(mark, (r[ok], j[ok], lo[ok] // L), 1)
-        np.add.at(mark, (r[ok], j[ok], hi[ok] // L + 1), -1)
-        return np.cumsum(mark, axis=2)[:, :, :nb] > 0
 
     @property
     def n_steps(self):
@@ -1140,10 +1128,11 @@ def _scan_outputs(plan: ScanPlan, road: GridRoad, z0=None, skip_flat: bool = Tru
         z0 = -(s[:, 0] @ np.swapaxes(plan.G2[0], 0, 1)) if Mb == 1 else \
             -(plan.G2 @ s[0, 0])
     z0 = np.broadcast_to(np.asarray(z0, float), (B, ns))
-    act = road.active_blocks(L, nb) if skip_flat else np.ones((Bs, m, nb), bool)
-    if act is None:
+    if skip_flat:                       # (road, input, block) holding a non-zero sample
         act = np.concatenate([full.any(axis=3)] + ([tail.any(axis=2)[:, :, None]]
                                                    if tail is not None else []), axis=2)
+    else:
+        act = np.ones((Bs, m, nb), bool)
     W = np.zeros((B, nb, ns))
     pieces = []
     if Bs == 1 and Mb == 1 and s.flags.c_contiguous:     # one road: all wheels per product
