@@ -5,6 +5,7 @@ model for a new parameter set costs one call of the generated function.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import Mapping
@@ -186,15 +187,22 @@ class LinearModel:
 # --------------------------------------------------------------------------------------------
 # from symbolic systems
 
-_CACHE: dict[int, object] = {}
+def _per_system(build):
+    """Cache ``build(system)`` per system object (lambdifying is the slow part of a build)."""
+    cache: dict[int, tuple] = {}
+
+    @functools.wraps(build)
+    def cached(system):
+        hit = cache.get(id(system))
+        if hit is None or hit[0] is not system:
+            hit = cache[id(system)] = (system, build(system))
+        return hit[1]
+    return cached
 
 
+@_per_system
 def _lambdified(system):
     """Lambdify every numeric array of a linear system once (cse=True); cached per system."""
-    key = id(system)
-    hit = _CACHE.get(key)
-    if hit is not None and hit[0] is system:
-        return hit[1]
     import sympy as sm
 
     mats = system.matrices()
@@ -204,14 +212,10 @@ def _lambdified(system):
     exprs = [mats.M, mats.C, mats.K, mats.B_r, mats.B_rdot, mats.G,
              [[outs[o][g] for g in OUTPUT_GROUPS] for o in outs],
              [list(p) for p in pos.values()]]
-    fn = sm.lambdify([system.parameters], exprs, modules="numpy", cse=True)
-    _CACHE[key] = (system, fn)
-    return fn
+    return sm.lambdify([system.parameters], exprs, modules="numpy", cse=True)
 
 
-_FLAT_CACHE: dict[int, object] = {}
-
-
+@_per_system
 def lambdified_flat(system):
     """``(f, layout)``: every entry of M, C, K, B_r, B_rdot, G and the output rows as one
     flat list of scalar expressions, lambdified once (cse=True); cached per system.
@@ -220,10 +224,6 @@ def lambdified_flat(system):
     set) and returns one number or array per entry, so many parameter sets cost one call.
     ``layout`` lists ``(name, shape)`` in order; output rows are named ``(output, group)``.
     """
-    key = id(system)
-    hit = _FLAT_CACHE.get(key)
-    if hit is not None and hit[0] is system:
-        return hit[1]
     import sympy as sm
 
     mats = system.matrices()
@@ -236,9 +236,7 @@ def lambdified_flat(system):
         m = sm.Matrix(expr) if not isinstance(expr, sm.MatrixBase) else expr
         layout.append((name, m.shape))
         flat.extend(m)
-    fn = sm.lambdify([system.parameters], flat, modules="numpy", cse=True)
-    _FLAT_CACHE[key] = (system, (fn, layout))
-    return fn, layout
+    return sm.lambdify([system.parameters], flat, modules="numpy", cse=True), layout
 
 
 def check_parameters(system, params: Mapping[str, float], strict: bool = True) -> list:
@@ -290,6 +288,33 @@ def from_system(system, params: Mapping[str, float], strict: bool = True) -> Lin
 
 
 # --------------------------------------------------------------------------------------------
+@_per_system
+def _nonlinear_functions(system):
+    """Lambdified M(q, q̇, r, ṙ), F(q, q̇, r, ṙ), the ṙ jacobian J and the outputs of a
+    nonlinear system (checked: linear in q̈, ṙ entering linearly with constant factors)."""
+    import sympy as sm
+
+    ps = system.plain_symbols
+    eqs = sm.Matrix(system.plain_equations())
+    q, qd, qdd, r, rd = (ps[g] for g in ("q", "q_dot", "q_ddot", "r", "r_dot"))
+    if any(e.free_symbols & set(ps["r_ddot"]) for e in eqs):
+        raise ValueError(f"{system.name}: the equations contain the road acceleration")
+    Mq = eqs.jacobian(qdd)
+    if any(e.free_symbols & set(qdd) for e in Mq):
+        raise ValueError(f"{system.name}: the equations are not linear in q̈")
+    F = sm.expand(-(eqs - Mq * sm.Matrix(qdd)))
+    J = F.jacobian(rd) if rd else sm.zeros(len(q), 0)
+    if any(e.free_symbols & set([*rd, *qd, *q]) for e in J):
+        raise ValueError(f"{system.name}: the road velocity enters nonlinearly or "
+                         "through a state-dependent damper; road steps are undefined")
+    args = [[*q, *qd], list(r), list(rd), system.parameters]
+    outs = [system.to_plain(e) for e in system.outputs.values()]
+    return (sm.lambdify(args, Mq, cse=True), sm.lambdify(args, F, cse=True),
+            sm.lambdify([system.parameters], J, cse=True),
+            sm.lambdify([[*q, *qd], list(r), list(rd), list(qdd), system.parameters],
+                        outs, cse=True))
+
+
 class NonlinearModel:
     """``M(q) q̈ = F(q, q̇, r, ṙ)`` lambdified once, for models such as a cubic spring.
 
@@ -299,39 +324,13 @@ class NonlinearModel:
     """
 
     def __init__(self, system, params: Mapping[str, float], strict: bool = True):
-        import sympy as sm
-
         vals = check_parameters(system, params, strict)
         self.system = system
         self.name = system.name
         self.params = params
         self.coordinates = system.coordinate_names
         self.inputs = system.input_names
-        key = ("nl", id(system))
-        hit = _CACHE.get(key)
-        if hit is None or hit[0] is not system:
-            ps = system.plain_symbols
-            eqs = sm.Matrix(system.plain_equations())
-            q, qd, qdd, r, rd = (ps[g] for g in ("q", "q_dot", "q_ddot", "r", "r_dot"))
-            if any(e.free_symbols & set(ps["r_ddot"]) for e in eqs):
-                raise ValueError(f"{system.name}: the equations contain the road acceleration")
-            Mq = eqs.jacobian(qdd)
-            if any(e.free_symbols & set(qdd) for e in Mq):
-                raise ValueError(f"{system.name}: the equations are not linear in q̈")
-            F = sm.expand(-(eqs - Mq * sm.Matrix(qdd)))
-            J = F.jacobian(rd) if rd else sm.zeros(len(q), 0)
-            if any(e.free_symbols & set([*rd, *qd, *q]) for e in J):
-                raise ValueError(f"{system.name}: the road velocity enters nonlinearly or "
-                                 "through a state-dependent damper; road steps are undefined")
-            args = [[*q, *qd], list(r), list(rd), system.parameters]
-            outs = [system.to_plain(e) for e in system.outputs.values()]
-            fn = (sm.lambdify(args, Mq, cse=True), sm.lambdify(args, F, cse=True),
-                  sm.lambdify([system.parameters], J, cse=True),
-                  sm.lambdify([[*q, *qd], list(r), list(rd), list(qdd), system.parameters],
-                              outs, cse=True))
-            _CACHE[key] = (system, fn)
-            hit = _CACHE[key]
-        self._Mfn, self._Ffn, self._Jfn, self._outfn = hit[1]
+        self._Mfn, self._Ffn, self._Jfn, self._outfn = _nonlinear_functions(system)
         self.output_names = list(system.outputs)
         self._vals = vals
         n = len(self.coordinates)
