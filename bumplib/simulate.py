@@ -1055,7 +1055,11 @@ def set_blas_threads(n: int) -> list:
     old = []
     for setter, getter in _openblas_libs():
         old.append(int(getter()))
-        setter(int(n))
+        # only when it changes: setting it also (re)starts OpenBLAS's thread pool, and a
+        # forked sweep worker must stay single-threaded (copy-on-write page faults in a
+        # multi-threaded process cost 2-3x more here: TLB shoot-downs)
+        if old[-1] != int(n):
+            setter(int(n))
     return old
 
 
@@ -1070,8 +1074,9 @@ class blas_threads:
         return self
 
     def __exit__(self, *exc):
-        for (setter, _), o in zip(_openblas_libs(), self.old):
-            setter(o)
+        for (setter, getter), o in zip(_openblas_libs(), self.old):
+            if int(getter()) != o:
+                setter(o)
 
 
 def scan_outputs(plan, road, z0=None, skip_flat: bool = True, out=None, consume=None):

@@ -1030,19 +1030,22 @@ def _run_parallel(bounds, workers, bar, done):
 
     ctx = mp.get_context("fork")
     children = []
+    mine = shares[-1]  # array_split makes the last share the smallest: this process ran
+    #                    the first chunk already, so it takes that one
     gc.freeze()        # the children's collector must not touch (and so copy) every page
     try:
-        for share in shares[1:]:
+        for share in shares[:-1]:
             recv, send = ctx.Pipe(duplex=False)
             proc = ctx.Process(target=_child, args=(share, send), daemon=True)
             proc.start()
             send.close()
             children.append((proc, recv, share))
-        out = []
-        for i0, i1 in shares[0]:
-            out.append(_run_chunk(i0, i1))
+        own = []
+        for i0, i1 in mine:
+            own.append(_run_chunk(i0, i1))
             done += (i1 - i0) * len(shares)          # the others run as fast
             bar.update(min(done, bar.total))
+        out = []
         for proc, recv, share in children:
             try:
                 status, payload = recv.recv()
@@ -1053,7 +1056,7 @@ def _run_parallel(bounds, workers, bar, done):
             if status == "error":
                 raise payload
             out += payload
-        return out
+        return out + own
     finally:
         gc.unfreeze()
         for proc, recv, _ in children:
