@@ -913,6 +913,22 @@ class ScanPlan:
         return self._Q
 
     @property
+    def kick_rows(self):
+        """(L, ns, ns + p L) for one model: a state kick δ at block position i, times row i,
+        gives its carry (Φ^(L−1−i) δ)ᵀ and its outputs C_q Φ^(j−1−i) δ at the positions
+        j > i of its block, columns (q, j) as in :attr:`rows_T` (lazy)."""
+        if getattr(self, "_kick_rows", None) is None:
+            L, p, ns = self.L, self.p, self.ns
+            lower = self._d_idx >= 0
+            Qg = self._CFt[0][np.where(lower, self._d_idx, 0)]          # (i, j, ns, p)
+            Qg[~lower] = 0.0
+            K = np.empty((L, ns, ns + p * L))
+            K[:, :, :ns] = self.FpT_rev0
+            K[:, :, ns:] = np.transpose(Qg, (0, 2, 3, 1)).reshape(L, ns, p * L)
+            self._kick_rows = K
+        return self._kick_rows
+
+    @property
     def rows_T(self):
         """Per input: (m, L, p L) block outputs (one contiguous L-column group per output
         column) and (m, L, ns) the block's carry, for :func:`_scan_rows`."""
@@ -1209,19 +1225,18 @@ def _scan_rows(plan: ScanPlan, road: GridRoad, z0=None, out=None, consume=None,
         a, b = rows.bounds[j], rows.bounds[j + 1]
         if a < b:
             W[rows.road[a:b], rows.block[a:b]] += rows.X[a:b] @ Tcar[j]
-    kicks = _kick_carries(plan, road, nb, W)
+    kicks = _kicks(plan, road, nb, W)
     hits = misses = None
     if kicks is not None:           # kicks inside a stored block join that block's row
-        eb, ek, epos, delta, ej = kicks
+        eb, ek, ej, dY = kicks
         q_key = (ej * B + eb) * nb + ek
         at = np.clip(np.searchsorted(rows.key, q_key), 0, max(rows.key.size - 1, 0))
         hit = rows.key[at] == q_key if rows.key.size else np.zeros(eb.size, bool)
         o = np.flatnonzero(hit)[np.argsort(at[hit], kind="stable")]
-        hits = (at[o], _kick_response(delta[o], plan), epos[o])
+        hits = (at[o], dY[o])
         if not hit.all():
             miss = ~hit
-            misses = (eb[miss], ek[miss],
-                      _kick_outputs(_kick_response(delta[miss], plan), epos[miss]))
+            misses = (eb[miss], ek[miss], dY[miss])
     rdot = _rows_rdot_terms(plan, road) if np.any(plan.Dd) else None
     C = _scratch("C", (B, nb, ns))        # c_k at each block start: c_k+1 = Φ^L c_k + W_k
     tmp = _scratch("tmp", (B, ns))
@@ -1250,11 +1265,10 @@ def _scan_rows(plan: ScanPlan, road: GridRoad, z0=None, out=None, consume=None,
                 h0, h1 = np.searchsorted(hits[0], [r0, r1])
                 if h0 < h1:
                     hr = hits[0][h0:h1] - r0
-                    dY = _kick_outputs(hits[1][h0:h1], hits[2][h0:h1])
                     if np.any(hr[1:] == hr[:-1]):      # several kicks in one row
-                        np.add.at(prod, hr, dY)
+                        np.add.at(prod, hr, hits[1][h0:h1])
                     else:
-                        prod[hr] += dY
+                        prod[hr] += hits[1][h0:h1]
             bb, kb = rows.road[r0:r1] - b0, rows.block[r0:r1]
             Yg[:, bb, kb] += prod.reshape(-1, p, L).transpose(1, 0, 2)
             if rdot is not None:    # ṙ by central differences across the block edges
@@ -1300,45 +1314,35 @@ def _rows_rdot_terms(plan: ScanPlan, road: GridRoad):
     return np.concatenate(roads), np.concatenate(ks), np.concatenate(vals)
 
 
-def _kick_carries(plan: ScanPlan, road: GridRoad, nb: int, W: np.ndarray):
-    """One model: kinks/jumps between grid points as state kicks δ, Φ^(L−1−i) δ added to
-    the carries W in place.  Returns (road, block, position, δ, input) per kick, or None
-    without events."""
+def _kicks(plan: ScanPlan, road: GridRoad, nb: int, W: np.ndarray):
+    """One model: kinks/jumps between grid points as state kicks δ (exact forcing).
+
+    Adds each kick's share of its block's carry, Φ^(L−1−i) δ, to W (B, nb, ns) in place
+    and returns (road, block, input, dY) per kick, dY (E, p L) its outputs inside its
+    block (columns (q, j), see :attr:`ScanPlan.kick_rows`); None without events.  One
+    product per block position for all kicks there.
+    """
     ev = road.events
-    if not ev["k"].size:
+    E = ev["k"].size
+    if not E:
         return None
-    L = plan.L
-    delta = plan.event_forcing(ev["h"], ev["input"], ev["dslope"], ev["djump"])
-    bi, k, j = ev["road"], ev["k"], ev["input"]
+    L, ns, p = plan.L, plan.ns, plan.p
+    order = np.argsort(ev["k"] % L, kind="stable")
+    bi, k, j = ev["road"][order], ev["k"][order], ev["input"][order]
+    delta = plan.event_forcing(ev["h"][order], j, ev["dslope"][order], ev["djump"][order])
     blk, pos = k // L, k % L
-    by_pos = np.argsort(pos, kind="stable")
-    cuts = np.flatnonzero(np.diff(pos[by_pos], prepend=-1, append=L))
-    dW = np.empty_like(delta)
-    for a, b in zip(cuts[:-1], cuts[1:]):
-        sel = by_pos[a:b]
-        dW[sel] = delta[sel] @ plan.FpT_rev0[pos[sel[0]]]
-    if np.unique(bi * nb + blk).size < bi.size:     # several kicks in one block
-        np.add.at(W, (bi, blk), dW)
+    cuts = np.searchsorted(pos, np.arange(L + 1))
+    K = plan.kick_rows
+    R = np.empty((E, ns + p * L))
+    for i in np.flatnonzero(cuts[1:] > cuts[:-1]):
+        np.matmul(delta[cuts[i]:cuts[i + 1]], K[i], out=R[cuts[i]:cuts[i + 1]])
+    key = bi * nb + blk
+    Wf = W.reshape(-1, ns)
+    if np.unique(key).size < E:                     # several kicks in one block
+        np.add.at(Wf, key, R[:, :ns])
     else:
-        W[bi, blk] += dW
-    return bi, blk, pos, delta, j
-
-
-def _kick_response(delta, plan):
-    """(n, p, 2L): free responses C_q Φ^d δ, d = 0 … L−1, of kicks δ, after L zeros."""
-    n, p, L = delta.shape[0], plan.p, plan.L
-    out = np.zeros((n, p, 2 * L))
-    out[:, :, L:] = (delta @ plan.P_flat).reshape(n, p, L)
-    return out
-
-
-def _kick_outputs(response, pos):
-    """(n, p L) outputs of kicks inside their blocks: C_q Φ^(j−1−i) δ at positions j > i
-    (kick at position i), read as windows of :func:`_kick_response`."""
-    n, p, L2 = response.shape
-    L = L2 // 2
-    windows = np.lib.stride_tricks.sliding_window_view(response, L, axis=2)  # (n, p, L+1, L)
-    return windows[np.arange(n), :, L - 1 - pos].reshape(n, p * L)
+        Wf[key] += R[:, :ns]
+    return bi, blk, j, R[:, ns:]
 
 
 def _event_kicks(plan: ScanPlan, road: GridRoad, nb: int, W: np.ndarray):
@@ -1354,8 +1358,7 @@ def _event_kicks(plan: ScanPlan, road: GridRoad, nb: int, W: np.ndarray):
     if not E:
         return None
     if Mb == 1:
-        bi, blk, pos, delta, _ = _kick_carries(plan, road, nb, W)
-        dY = _kick_outputs(_kick_response(delta, plan), pos)           # columns (q, j)
+        bi, blk, _, dY = _kicks(plan, road, nb, W)                      # columns (q, j)
         dY = dY.reshape(E, p, L).transpose(0, 2, 1).reshape(E, L * p)
         ukey, first = np.unique(bi * nb + blk, return_index=True)
         return bi, blk, dY, (None if ukey.size == E else first)
