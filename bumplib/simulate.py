@@ -1337,11 +1337,11 @@ def _kicks(plan: ScanPlan, road: GridRoad, nb: int, W: np.ndarray):
     for i in np.flatnonzero(cuts[1:] > cuts[:-1]):
         np.matmul(delta[cuts[i]:cuts[i + 1]], K[i], out=R[cuts[i]:cuts[i + 1]])
     key = bi * nb + blk
-    Wf = W.reshape(-1, ns)
-    if np.unique(key).size < E:                     # several kicks in one block
-        np.add.at(Wf, key, R[:, :ns])
-    else:
-        Wf[key] += R[:, :ns]
+    by_key = np.argsort(key, kind="stable")
+    ks = key[by_key]
+    first = np.flatnonzero(np.r_[True, ks[1:] != ks[:-1]])
+    # kicks sharing a block: summed first (np.add.at is slow)
+    W.reshape(-1, ns)[ks[first]] += np.add.reduceat(R[by_key, :ns], first, axis=0)
     return bi, blk, j, R[:, ns:]
 
 
