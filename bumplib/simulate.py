@@ -785,6 +785,9 @@ def grid_road(knots: "Knots", n_steps: int, dt: float) -> GridRoad:
     tk = np.arange(n_steps + 1) * dt
     kt, kv = knots.t, knots.v
     m = kv.shape[1]
+    if kt.size == tk.size and kt.size > 1 and np.array_equal(kt, tk):
+        # one knot per grid time (as wheel_inputs on a road of straight pieces): no events
+        return GridRoad(kv, dt, (kv[-1] - kv[-2]) / (kt[-1] - kt[-2]))
     s = _right_values(kt, kv, tk)
     s_left = s
     pair = np.flatnonzero(kt[1:] == kt[:-1])          # steps: rows pair, pair + 1
