@@ -1205,7 +1205,7 @@ def _scan_outputs(plan: ScanPlan, road: GridRoad, z0=None, skip_flat: bool = Tru
 
 
 def _scan_rows(plan: ScanPlan, road: GridRoad, z0=None, out=None, consume=None,
-               cache_bytes: float = 1.5e6):
+               cache_bytes: float = 3e6):
     """:func:`scan_outputs` for B roads held as :class:`BlockRows` (one model, no ṙ terms).
 
     Only the stored blocks enter the input products.  The carries are found for the whole

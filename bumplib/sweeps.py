@@ -911,7 +911,8 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
         sweeps with reducers reduce a few roads at a time, inside the CPU cache).
     workers : processes (each with one BLAS thread): this one and forked copies, each
         taking an equal share of the chunks (threads where fork is unavailable); default:
-        all cores when the first chunk says the rest would take more than about 1 s.
+        all cores when the first chunk (a quarter of ``chunk``, run alone) says the rest
+        would take more than about 1 s.
     progress : show a progress line (default: only when the sweep runs longer than 3 s).
     check_tyres : for a model with gravity and tyre-force outputs (every model in
         ``bumplib.models``), also compute the tyre forces and add the columns
@@ -962,7 +963,9 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
                 dt=dt, n_steps=n_steps, left=left, right=right, profile=profile, road=road,
                 system=system, base_params=base_params, param_cols=param_cols, x0=x0,
                 x_start=x_start, lead_time=lead_time)
-    bounds = [(i, min(i + chunk, len(df))) for i in range(0, len(df), chunk)]
+    # a short first chunk: it runs alone, to estimate whether forking the rest pays off
+    first = min(len(df), max(1, chunk // 4))
+    bounds = [(0, first)] + [(i, min(i + chunk, len(df))) for i in range(first, len(df), chunk)]
     bar = _Progress(len(df), enabled=progress)
     try:
         with blas_threads(1):      # many small products: BLAS threads only add overhead
@@ -970,7 +973,7 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
             parts = [_run_chunk(*bounds[0])]
             bar.update(bounds[0][1])
             rest = bounds[1:]
-            est = (time.perf_counter() - t0) * len(rest)
+            est = (time.perf_counter() - t0) * (len(df) - first) / first
             cores = _available_cores()
             if workers is None:
                 workers = cores if (est > 1.0 and cores > 1) else 1
