@@ -126,79 +126,126 @@ class _Window:
         self.k_hi = np.clip(np.floor(t_hi / dt + 1e-6).astype(int), -1, N1 - 1)
         self.kb0 = self.k_lo // L
         self.nblk = np.where(self.k_hi >= self.k_lo, self.k_hi // L - self.kb0 + 1, 0)
-        self.nmax = int(self.nblk.max(initial=0))
 
 
-def _component_values(comp, win, has, V, c, a, x_start, lead_time, dt, L, tables):
-    """Heights (Bh, nmax L) at the grid times of the component's blocks, 0 outside it.
+def _harmonic_rows(X, rows, comps, road, block, first, last, V, c, a, x_start,
+                   lead_time, dt, L, tables):
+    """Rows ``rows`` of X (their road, block and component ``comps``) of sinusoidal shapes.
 
-    The same numbers as ``comp.height(x, side="right")`` at
-    x = x_start + V (t_k − lead_time) − a; a sinusoidal shape (``Shape.harmonic``) by angle
-    addition from per-road tables of cos/sin(k V dt j), so no per-sample trigonometry.
+    h = a0 + a_s sin(θ) + a_c cos(θ) at θ = k (x − x0), by angle addition from the phase
+    at each row's first sample and per-road tables of cos/sin(k V dt i), i < L: the same
+    numbers as ``comp.height(x, side="right")`` to rounding, with two trigonometric calls
+    per row instead of one per sample.  ``first``/``last``: (row, column) of each
+    window's end samples, which follow the exact one-sided rules of ``Placed.height``.
     """
-    k_lo, k_hi, kb0, nblk = (getattr(win, n)[has] for n in ("k_lo", "k_hi", "kb0", "nblk"))
-    Vb, cb = V[has], c[has]
-    W = win.nmax * L
-    Bh = has.size
-    first, last = k_lo - kb0 * L, k_hi - kb0 * L                  # valid columns
-    harmonic = getattr(comp.shape, "harmonic", None) if isinstance(comp, Placed) else None
-    if harmonic is not None:
-        a0, a_s, a_c, kw = harmonic
-        cosT, sinT = tables[kw]
-        if Bh < cosT.shape[0]:
-            cosT, sinT = cosT[has], sinT[has]
-        theta = kw * (x_start + Vb * (kb0 * L * dt - lead_time) - a - comp.x0)
+    for kw, group in _by_wavenumber(comps):
+        sel = rows if len(group) == len(comps) else \
+            rows[np.isin(block.comp[rows], [ci for ci, _ in group])]
+        ci = block.comp[sel]
+        par = np.array([(*cp.shape.harmonic[:3], cp.x0) for _, cp in group])
+        lut = np.full(_lut_size(comps), -1)
+        lut[[g for g, _ in group]] = np.arange(len(group))
+        a0, a_s, a_c, x0 = par[lut[ci]].T
+        b = road[sel]
+        cb = c[b]
+        theta = kw * (x_start + V[b] * (block.k[sel] * L * dt - lead_time) - a - x0)
         st, ct = np.sin(theta), np.cos(theta)
-        P = (a_s * st + a_c * ct) * cb
-        Q = (a_s * ct - a_c * st) * cb
-        vals = np.multiply(cosT[:, :W], P[:, None])
-        vals += np.multiply(sinT[:, :W], Q[:, None])
-        if a0:
-            vals += (a0 * cb)[:, None]
-        # the window's end samples follow the exact one-sided rules of Placed.height
-        ends = np.concatenate([k_lo, k_hi])
-        rr = np.tile(np.arange(Bh), 2)
-        xe = x_start + np.tile(Vb, 2) * (ends * dt - lead_time) - a
-        u = xe - comp.x0
-        fix = ~((u > 1e-12) & (u < comp.shape.length - 1e-12))
-        if fix.any():
-            vals[rr[fix], (ends - kb0[rr] * L)[fix]] = \
-                comp.height(xe[fix], side="right") * cb[rr[fix]]
-    else:
-        k = kb0[:, None] * L + np.arange(W)
-        x = x_start + Vb[:, None] * (k * dt - lead_time) - a
-        vals = _height_rows(comp, x, first, last) * cb[:, None]
-    # zero outside the window: only the first and the last block of a road are partial
-    i = np.arange(L)
-    head = vals[:, :L]
-    np.multiply(head, i >= first[:, None], out=head)
-    lastblk = (nblk - 1) * L
-    idx = (np.arange(Bh) * W + lastblk)[:, None] + i
-    flat = vals.reshape(-1)
-    flat[idx] *= i <= (last - lastblk)[:, None]
-    return vals
+        cosT, sinT = tables[kw]
+        whole = sel.size == X.shape[0]           # rows = all of X, in order: no copies
+        out = X if whole else np.empty((sel.size, L))
+        np.take(cosT, b, axis=0, out=out)
+        out *= ((a_s * st + a_c * ct) * cb)[:, None]
+        tmp = np.take(sinT, b, axis=0)
+        tmp *= ((a_s * ct - a_c * st) * cb)[:, None]
+        out += tmp
+        if np.any(a0):
+            out += (a0 * cb)[:, None]
+        if not whole:
+            X[sel] = out
+    # the window ends: exactly at a bump's end the one-sided rule decides
+    x0 = np.zeros(_lut_size(comps))
+    length = np.ones(x0.size)
+    for g, cp in comps:
+        x0[g], length[g] = cp.x0, cp.shape.length
+    for rr, cc, comp_idx, xe, cb in (first, last):
+        u = xe - x0[comp_idx]
+        fix = np.flatnonzero(~((u > 1e-12) & (u < length[comp_idx] - 1e-12)))
+        for g, cp in comps if fix.size else ():
+            at = fix[comp_idx[fix] == g]
+            if at.size:
+                X[rr[at], cc[at]] = cp.height(xe[at], side="right") * cb[at]
+
+
+def _lut_size(comps):
+    return max(g for g, _ in comps) + 1
+
+
+def _by_wavenumber(comps):
+    groups = {}
+    for g, cp in comps:
+        groups.setdefault(cp.shape.harmonic[3], []).append((g, cp))
+    return groups.items()
+
+
+class _RowIndex:
+    """Per block row of a track: its component (``comp``) and grid block (``k``)."""
+
+    def __init__(self, comp, k):
+        self.comp, self.k = comp, k
 
 
 def _track_rows(j, comps, V, c, a, x_start, lead_time, dt, N1, L, nb, tables, wins):
     """Block rows (road, input, block, X) of all components of track j, sorted."""
-    B = V.size
+    B, C = V.size, len(comps)
     nblk = np.stack([w.nblk for w in wins], axis=1)                   # (B, comps)
-    total = int(nblk.sum())
+    n_w = nblk.reshape(-1)                                            # windows (road, comp)
+    total = int(n_w.sum())
     if total == 0:
         return None
-    start = (np.cumsum(nblk.reshape(-1)) - nblk.reshape(-1)).reshape(nblk.shape)
+    start = np.cumsum(n_w) - n_w
+    win = np.repeat(np.arange(B * C), n_w)                            # window of each row
+    road, comp = win // C, win % C
+    kb0 = np.stack([w.kb0 for w in wins], axis=1).reshape(-1)
+    block = kb0[win] + (np.arange(total) - start[win])
     X = np.empty((total, L))
-    road = np.repeat(np.arange(B), nblk.sum(axis=1))
-    block = np.empty(total, np.intp)
-    for ci, (comp, win) in enumerate(zip(comps, wins)):
-        has = np.flatnonzero(win.nblk > 0)
-        if has.size == 0:
+    # the end samples of each non-empty window: (row, column, component, x, scale)
+    has = np.flatnonzero(n_w > 0)
+    hb, hc = has // C, has % C
+    k_lo = np.stack([w.k_lo for w in wins], axis=1).reshape(-1)[has]
+    k_hi = np.stack([w.k_hi for w in wins], axis=1).reshape(-1)[has]
+    row_lo, row_hi = start[has], start[has] + n_w[has] - 1
+    col_lo, col_hi = k_lo - kb0[has] * L, k_hi - block[row_hi] * L
+    x_of = lambda k: x_start + V[hb] * (k * dt - lead_time) - a        # noqa: E731
+    ends = [(row_lo, col_lo, hc, x_of(k_lo), c[hb]), (row_hi, col_hi, hc, x_of(k_hi), c[hb])]
+    harmonic = [(g, cp) for g, cp in enumerate(comps)
+                if isinstance(cp, Placed) and getattr(cp.shape, "harmonic", None) is not None]
+    if harmonic:
+        hset = np.zeros(C, bool)
+        hset[[g for g, _ in harmonic]] = True
+        rows = np.arange(total) if hset.all() else np.flatnonzero(hset[comp])
+        ends_h = [tuple(e[hset[hc]] for e in end) for end in ends]
+        _harmonic_rows(X, rows, harmonic, road, _RowIndex(comp, block), *ends_h, V, c, a,
+                       x_start, lead_time, dt, L, tables)
+    for g, cp in enumerate(comps):                  # other shapes: their own h, per window
+        if harmonic and hset[g]:
             continue
-        vals = _component_values(comp, win, has, V, c, a, x_start, lead_time, dt, L, tables)
-        sel = np.arange(win.nmax)[None, :] < win.nblk[has, None]
-        dest = (start[has, ci][:, None] + np.arange(win.nmax))[sel]
-        X[dest] = vals.reshape(has.size, win.nmax, L)[sel]
-        block[dest] = (win.kb0[has, None] + np.arange(win.nmax))[sel]
+        at = np.flatnonzero(comp == g)
+        if at.size == 0:
+            continue
+        k = block[at][:, None] * L + np.arange(L)
+        x = x_start + V[road[at]][:, None] * (k * dt - lead_time) - a
+        w = hc == g
+        lo = np.zeros(at.size, int)
+        hi = np.full(at.size, L - 1)
+        pos = np.searchsorted(at, row_lo[w])
+        lo[pos] = col_lo[w]
+        pos = np.searchsorted(at, row_hi[w])
+        hi[pos] = col_hi[w]
+        X[at] = _height_rows(cp, x, lo, hi) * c[road[at]][:, None]
+    # zero outside each window: only its first and last row are partial
+    i = np.arange(L)
+    X[row_lo] *= i >= col_lo[:, None]
+    X[row_hi] *= i <= col_hi[:, None]
     return road, np.full(total, j), block, X
 
 
@@ -272,17 +319,14 @@ def road_batch(model, left: Profile | None = None, right: Profile | None = None,
     tracks = _tracks(model, left, right, profile)
     wins = [[_Window(comp, V, a, x_start, lead_time, dt, N1, L) for comp in prof.components]
             for _, a, _, prof in tracks]
-    # cos/sin(k V dt j) per road for each sinusoidal wavenumber k, as long as needed
-    width = {}
-    for (_, _, _, prof), ws in zip(tracks, wins):
-        for comp, w in zip(prof.components, ws):
-            hm = getattr(getattr(comp, "shape", None), "harmonic", None)
-            if hm is not None and isinstance(comp, Placed):
-                width[hm[3]] = max(width.get(hm[3], 0), w.nmax * L)
+    # cos/sin(k V dt i), i < L, per road for each sinusoidal wavenumber k
     tables = {}
-    for kw, wd in width.items():
-        arg = np.multiply.outer(kw * V * dt, np.arange(wd))
-        tables[kw] = (np.cos(arg), np.sin(arg))
+    for _, _, _, prof in tracks:
+        for comp in prof.components:
+            hm = getattr(getattr(comp, "shape", None), "harmonic", None)
+            if hm is not None and isinstance(comp, Placed) and hm[3] not in tables:
+                arg = np.multiply.outer(hm[3] * V * dt, np.arange(L))
+                tables[hm[3]] = (np.cos(arg), np.sin(arg))
     parts = []          # block rows (road, input, block, X)
     ev_parts = []       # knots off the grid: (road, input, tau, v_left, v_right)
     grid_jumps = []     # steps on grid times: (road, input, g)
