@@ -805,17 +805,19 @@ def _tyre_minima(job, Y) -> dict:
 
 def _frame(job, cases, metrics, minima, static, t) -> pd.DataFrame:
     """The chunk's rows: case columns, metrics (or the long time series), tyre check."""
-    out = _reduce(job, cases, metrics, t)
+    tyre = {}
     if job.tyres:
         totals = np.stack([static[w] + minima[w] for w in job.tyres], axis=1)   # (B, wheels)
-        total = totals.min(axis=1)
-        names = np.array([" ".join(w for w, on in zip(job.tyres, row) if on)
-                          for row in totals < 0])
-        if not job.reducers:                          # long format: repeat per time step
-            reps = len(out) // len(cases)
-            total, names = np.repeat(total, reps), np.repeat(names, reps)
-        out["min_tyre_force_N"] = total
-        out["wheels_lifting"] = names
+        tyre = {"min_tyre_force_N": totals.min(axis=1),
+                "wheels_lifting": np.array([" ".join(w for w, on in zip(job.tyres, row) if on)
+                                            for row in totals < 0])}
+    if job.reducers:        # one constructor call: inserting columns one by one is slow
+        return pd.DataFrame({**{c: cases[c].to_numpy() for c in cases.columns}, **metrics,
+                             **tyre})
+    out = _long_format(job, cases, metrics, t)
+    reps = len(out) // len(cases)                     # one row per case and time step
+    for key, value in tyre.items():
+        out[key] = np.repeat(value, reps)
     return out
 
 
@@ -891,21 +893,16 @@ def _road_from_knots(model, knots, n_steps, dt):
     return _simulate.grid_road(kn, n_steps, dt)
 
 
-def _reduce(job, cases, metrics, t):
-    """Case columns plus ``metrics`` ({name: (B,)}), or, without reducers, the time series
-    Y (B, N+1, ·) of the requested outputs in long format (one row per case and time)."""
-    out = cases.reset_index(drop=True).copy()
-    if not job.reducers:
-        Y = metrics
-        B, N1, _ = Y.shape
-        long = out.loc[np.repeat(np.arange(B), N1)].reset_index(drop=True)
-        long.insert(len(long.columns), "t", np.tile(t, B))
-        for c, name in enumerate(job.outputs):
-            long[name] = Y[:, :, c].reshape(-1)
-        return long
-    for key, value in metrics.items():
-        out[key] = value
-    return out
+def _long_format(job, cases, Y, t):
+    """Case columns and the time series Y (B, N+1, ·) of the requested outputs, one row
+    per case and time."""
+    out = cases.reset_index(drop=True)
+    B, N1, _ = Y.shape
+    long = out.loc[np.repeat(np.arange(B), N1)].reset_index(drop=True)
+    long.insert(len(long.columns), "t", np.tile(t, B))
+    for c, name in enumerate(job.outputs):
+        long[name] = Y[:, :, c].reshape(-1)
+    return long
 
 
 def _metrics(job, Y, t) -> dict:
