@@ -1236,7 +1236,7 @@ def _scan_rows(plan: ScanPlan, road: GridRoad, z0=None, out=None, consume=None,
         at = np.clip(np.searchsorted(rows.key, q_key), 0, max(rows.key.size - 1, 0))
         hit = rows.key[at] == q_key if rows.key.size else np.zeros(eb.size, bool)
         o = np.flatnonzero(hit)[np.argsort(at[hit], kind="stable")]
-        hits = (at[o], dY[o])
+        hits = (at[o], np.take(dY, o, axis=0, out=_scratch("hits", (o.size, p * L))))
         if not hit.all():
             miss = ~hit
             misses = (eb[miss], ek[miss], dY[miss])
@@ -1336,7 +1336,7 @@ def _kicks(plan: ScanPlan, road: GridRoad, nb: int, W: np.ndarray):
     blk, pos = k // L, k % L
     cuts = np.searchsorted(pos, np.arange(L + 1))
     K = plan.kick_rows
-    R = np.empty((E, ns + p * L))
+    R = _scratch("kicks", (E, ns + p * L))       # valid until the next call
     for i in np.flatnonzero(cuts[1:] > cuts[:-1]):
         np.matmul(delta[cuts[i]:cuts[i + 1]], K[i], out=R[cuts[i]:cuts[i + 1]])
     key = bi * nb + blk
