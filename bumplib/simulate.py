@@ -1236,7 +1236,7 @@ def _scan_rows(plan: ScanPlan, road: GridRoad, z0=None, out=None, consume=None,
         at = np.clip(np.searchsorted(rows.key, q_key), 0, max(rows.key.size - 1, 0))
         hit = rows.key[at] == q_key if rows.key.size else np.zeros(eb.size, bool)
         o = np.flatnonzero(hit)[np.argsort(at[hit], kind="stable")]
-        hits = (at[o], np.take(dY, o, axis=0, out=_scratch("hits", (o.size, p * L))))
+        hits = (at[o], o, dY)
         if not hit.all():
             miss = ~hit
             misses = (eb[miss], ek[miss], dY[miss])
@@ -1268,10 +1268,11 @@ def _scan_rows(plan: ScanPlan, road: GridRoad, z0=None, out=None, consume=None,
                 h0, h1 = np.searchsorted(hits[0], [r0, r1])
                 if h0 < h1:
                     hr = hits[0][h0:h1] - r0
+                    dY = hits[2][hits[1][h0:h1]]
                     if np.any(hr[1:] == hr[:-1]):      # several kicks in one row
-                        np.add.at(prod, hr, hits[1][h0:h1])
+                        np.add.at(prod, hr, dY)
                     else:
-                        prod[hr] += hits[1][h0:h1]
+                        prod[hr] += dY
             bb, kb = rows.road[r0:r1] - b0, rows.block[r0:r1]
             Yg[:, bb, kb] += prod.reshape(-1, p, L).transpose(1, 0, 2)
             if rdot is not None:    # ṙ by central differences across the block edges
@@ -1438,7 +1439,7 @@ def _scratch(name: str, shape, zero: bool = False) -> np.ndarray:
     n = math.prod(shape)
     buf = pool.get(name)
     if buf is None or buf.size < n:
-        buf = pool[name] = np.empty(n)
+        buf = pool[name] = np.empty(n + n // 4)     # room for the next, slightly larger chunk
     a = buf[:n].reshape(shape)
     if zero:
         a.fill(0.0)
