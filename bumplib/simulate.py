@@ -556,8 +556,11 @@ class BlockRows:
         """Rows from pieces (road, input, block, X) in any order; repeated keys are summed."""
         if not parts:
             return cls(L, B, m, nb, [], [], [], np.zeros((0, L)))
-        road, inp, blk = (np.concatenate([p_[i] for p_ in parts]) for i in range(3))
-        X = np.concatenate([p_[3] for p_ in parts])
+        if len(parts) == 1:
+            road, inp, blk, X = parts[0]
+        else:
+            road, inp, blk = (np.concatenate([p_[i] for p_ in parts]) for i in range(3))
+            X = np.concatenate([p_[3] for p_ in parts])
         key = (inp * B + road) * nb + blk
         step = np.diff(key)
         if np.any(step < 0):            # not built in order (overlapping components)

@@ -194,8 +194,10 @@ class _RowIndex:
         self.comp, self.k = comp, k
 
 
-def _track_rows(j, comps, V, c, a, x_start, lead_time, dt, N1, L, nb, tables, wins):
-    """Block rows (road, input, block, X) of all components of track j, sorted."""
+def _track_rows(j, comps, V, c, a, x_start, lead_time, dt, N1, L, nb, tables, wins,
+                out=None):
+    """Block rows (road, input, block, X) of all components of track j, sorted (X written
+    into ``out`` if given: (rows, L), as many rows as the windows ``wins`` hold)."""
     B, C = V.size, len(comps)
     nblk = np.stack([w.nblk for w in wins], axis=1)                   # (B, comps)
     n_w = nblk.reshape(-1)                                            # windows (road, comp)
@@ -207,7 +209,7 @@ def _track_rows(j, comps, V, c, a, x_start, lead_time, dt, N1, L, nb, tables, wi
     road, comp = win // C, win % C
     kb0 = np.stack([w.kb0 for w in wins], axis=1).reshape(-1)
     block = kb0[win] + (np.arange(total) - start[win])
-    X = np.empty((total, L))
+    X = np.empty((total, L)) if out is None else out
     # the end samples of each non-empty window: (row, column, component, x, scale)
     has = np.flatnonzero(n_w > 0)
     hb, hc = has // C, has % C
@@ -327,15 +329,18 @@ def road_batch(model, left: Profile | None = None, right: Profile | None = None,
             if hm is not None and isinstance(comp, Placed) and hm[3] not in tables:
                 arg = np.multiply.outer(hm[3] * V * dt, np.arange(L))
                 tables[hm[3]] = (np.cos(arg), np.sin(arg))
-    parts = []          # block rows (road, input, block, X)
+    parts = []          # block rows (road, input, block), X: rows of all tracks
+    counts = [sum(int(w.nblk.sum()) for w in ws) for ws in wins]
+    X_all = np.empty((sum(counts), L))
+    ends = np.cumsum(counts)
     ev_parts = []       # knots off the grid: (road, input, tau, v_left, v_right)
     grid_jumps = []     # steps on grid times: (road, input, g)
-    for (j, a, side, prof), ws in zip(tracks, wins):
+    for (j, a, side, prof), ws, n, end in zip(tracks, wins, counts, ends):
         c = scale["right" if side == "right" else "left"]
         piece = _track_rows(j, prof.components, V, c, a, x_start, lead_time, dt, N1, L, nb,
-                            tables, ws)
+                            tables, ws, out=X_all[end - n:end]) if n else None
         if piece is not None:
-            parts.append(piece)
+            parts.append(piece[:3])
         # knots of this wheel: breakpoints and steps, heights from the template (one-sided)
         X, hl, hr = _knot_template(prof)
         if X.size == 0:
@@ -355,7 +360,9 @@ def road_batch(model, left: Profile | None = None, right: Profile | None = None,
         if bb.size:
             ev_parts.append((bb, np.full(bb.size, j), tau[bb, xx], hl[xx] * c[bb],
                              hr[xx] * c[bb]))
-    rows = _simulate.BlockRows.merge(L, B, m, nb, parts)
+    index = [np.concatenate([p_[i] for p_ in parts]) if parts else np.zeros(0, int)
+             for i in range(3)]
+    rows = _simulate.BlockRows.merge(L, B, m, nb, [(*index, X_all)])
     return _assemble_events(rows.values, (B, N1, m), dt, ev_parts, grid_jumps, rows)
 
 
@@ -643,7 +650,8 @@ def simulate_models(plan: ScanPlan, road: GridRoad, x0=None) -> np.ndarray:
 # reducers: (B, N+1) time series of one column -> (B,) metric
 
 def _peak(y, t):
-    return np.maximum(y.max(axis=1), -y.min(axis=1))     # max |y| without an |y| copy
+    # max |y| without an |y| copy; + 0.0 turns the −0.0 of an all-zero run into 0.0
+    return np.maximum(y.max(axis=1), -y.min(axis=1)) + 0.0
 
 
 def _rms(y, t):

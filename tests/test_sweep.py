@@ -221,6 +221,18 @@ def test_road_batch_samples_are_the_profile_heights(car, block):
                                   road.s[bb.ravel(), kk.ravel(), jj.ravel()])
 
 
+def test_sweep_of_roads_whose_bumps_lie_beyond_t_end(car):
+    """No block rows at all: the car stays at rest, the peak is +0.0, no lift."""
+    far = bl.roads.half_sine(0.1, 2.0, x0=500.0)
+    road = SW.road_batch(car, far, far, speed=[5.0, 6.0], t_end=2.0)
+    assert road.rows.X.shape == (0, road.rows.L)
+    assert np.all(SW.simulate_roads(car, road, ["Z_ddot"]) == 0.0)
+    res = bl.sweep(car, {"speed": [5.0, 6.0]}, outputs=["Z_ddot"], t_end=2.0, left=far,
+                   right=far)
+    assert np.all(np.signbit(res["Z_ddot_peak"]) == False)  # noqa: E712
+    assert np.all(res["Z_ddot_peak"] == 0.0) and np.all(res["wheels_lifting"] == "")
+
+
 @pytest.mark.parametrize("t_end", [2.0, 2.495])       # N + 1 = 2496 = 39 blocks of 64
 def test_block_rows_with_road_rate_outputs(car, t_end):
     """Tyre forces and wheel accelerations feel ṙ directly: central differences across
