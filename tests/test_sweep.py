@@ -227,9 +227,10 @@ def test_sweep_of_roads_whose_bumps_lie_beyond_t_end(car):
     road = SW.road_batch(car, far, far, speed=[5.0, 6.0], t_end=2.0)
     assert road.rows.X.shape == (0, road.rows.L)
     assert np.all(SW.simulate_roads(car, road, ["Z_ddot"]) == 0.0)
-    res = bl.sweep(car, {"speed": [5.0, 6.0]}, outputs=["Z_ddot"], t_end=2.0, left=far,
+    vd = bl.models.viet_dung_2025.build(bl.load_params("viet_dung_2025"))   # with gravity
+    res = bl.sweep(vd, {"speed": [5.0, 6.0]}, outputs=["Z_ddot"], t_end=2.0, left=far,
                    right=far)
-    assert np.all(np.signbit(res["Z_ddot_peak"]) == False)  # noqa: E712
+    assert not np.any(np.signbit(res["Z_ddot_peak"]))
     assert np.all(res["Z_ddot_peak"] == 0.0) and np.all(res["wheels_lifting"] == "")
 
 
