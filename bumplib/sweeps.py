@@ -115,13 +115,14 @@ def _knot_template(prof):
     return out
 
 
-class _Window:
-    """Grid samples k_lo … k_hi of one component for every road (empty: k_hi < k_lo)."""
+class _Windows:
+    """Grid samples k_lo … k_hi of each component of a track for every road, (B, comps)
+    arrays (empty window: k_hi < k_lo), and the blocks of L they touch."""
 
-    def __init__(self, comp, V, a, x_start, lead_time, dt, N1, L):
-        x_lo, x_hi = _window(comp)
-        t_lo = lead_time + (x_lo + a - x_start) / V
-        t_hi = lead_time + (x_hi + a - x_start) / V
+    def __init__(self, comps, V, a, x_start, lead_time, dt, N1, L):
+        x_lo, x_hi = np.array([_window(comp) for comp in comps], float).reshape(-1, 2).T
+        t_lo = lead_time + (x_lo + a - x_start) / V[:, None]
+        t_hi = lead_time + (x_hi + a - x_start) / V[:, None]
         self.k_lo = np.clip(np.ceil(t_lo / dt - 1e-6).astype(int), 0, N1)
         self.k_hi = np.clip(np.floor(t_hi / dt + 1e-6).astype(int), -1, N1 - 1)
         self.kb0 = self.k_lo // L
@@ -197,9 +198,10 @@ class _RowIndex:
 def _track_rows(j, comps, V, c, a, x_start, lead_time, dt, N1, L, nb, tables, wins,
                 out=None):
     """Block rows (road, input, block, X) of all components of track j, sorted (X written
-    into ``out`` if given: (rows, L), as many rows as the windows ``wins`` hold)."""
+    into ``out`` if given: (rows, L), as many rows as the :class:`_Windows` ``wins``
+    hold)."""
     B, C = V.size, len(comps)
-    nblk = np.stack([w.nblk for w in wins], axis=1)                   # (B, comps)
+    nblk = wins.nblk                                                  # (B, comps)
     n_w = nblk.reshape(-1)                                            # windows (road, comp)
     total = int(n_w.sum())
     if total == 0:
@@ -207,14 +209,13 @@ def _track_rows(j, comps, V, c, a, x_start, lead_time, dt, N1, L, nb, tables, wi
     start = np.cumsum(n_w) - n_w
     win = np.repeat(np.arange(B * C), n_w)                            # window of each row
     road, comp = win // C, win % C
-    kb0 = np.stack([w.kb0 for w in wins], axis=1).reshape(-1)
+    kb0 = wins.kb0.reshape(-1)
     block = kb0[win] + (np.arange(total) - start[win])
     X = np.empty((total, L)) if out is None else out
     # the end samples of each non-empty window: (row, column, component, x, scale)
     has = np.flatnonzero(n_w > 0)
     hb, hc = has // C, has % C
-    k_lo = np.stack([w.k_lo for w in wins], axis=1).reshape(-1)[has]
-    k_hi = np.stack([w.k_hi for w in wins], axis=1).reshape(-1)[has]
+    k_lo, k_hi = wins.k_lo.reshape(-1)[has], wins.k_hi.reshape(-1)[has]
     row_lo, row_hi = start[has], start[has] + n_w[has] - 1
     col_lo, col_hi = k_lo - kb0[has] * L, k_hi - block[row_hi] * L
     x_of = lambda k: x_start + V[hb] * (k * dt - lead_time) - a        # noqa: E731
@@ -319,7 +320,7 @@ def road_batch(model, left: Profile | None = None, right: Profile | None = None,
     L = int(block)
     nb = -(-N1 // L)
     tracks = _tracks(model, left, right, profile)
-    wins = [[_Window(comp, V, a, x_start, lead_time, dt, N1, L) for comp in prof.components]
+    wins = [_Windows(prof.components, V, a, x_start, lead_time, dt, N1, L)
             for _, a, _, prof in tracks]
     # cos/sin(k V dt i), i < L, per road for each sinusoidal wavenumber k
     tables = {}
@@ -330,7 +331,7 @@ def road_batch(model, left: Profile | None = None, right: Profile | None = None,
                 arg = np.multiply.outer(hm[3] * V * dt, np.arange(L))
                 tables[hm[3]] = (np.cos(arg), np.sin(arg))
     parts = []          # block rows (road, input, block), X: rows of all tracks
-    counts = [sum(int(w.nblk.sum()) for w in ws) for ws in wins]
+    counts = [int(w.nblk.sum()) for w in wins]
     X_all = np.empty((sum(counts), L))
     ends = np.cumsum(counts)
     ev_parts = []       # knots off the grid: (road, input, tau, v_left, v_right)
