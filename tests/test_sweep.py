@@ -194,12 +194,12 @@ def test_road_batch_half_sines_exact_for_its_own_knots(car):
 @pytest.mark.parametrize("block", [8, 64])
 def test_road_batch_samples_are_the_profile_heights(car, block):
     """Block rows (angle addition for sinusoids, the shape's own h otherwise) hold exactly
-    the heights at the grid times, also for bumps cut by t = 0 or t_end and for bumps that
-    share a block (block = 8)."""
+    the heights at the grid times, also for bumps cut by t = 0 or t_end, for bumps that
+    share a block (block = 8) and for sinusoids of two wavenumbers on one track."""
     R = bl.roads
     hav = R.haversine(0.08, 1.2).components[0].shape
-    left = (R.sequence(hav, [0.3, 1.6, 2.9]) + R.flat_top(0.07, 0.4, 0.5, x0=5.0)
-            + R.circular_arc(0.05, 1.0, x0=7.0))
+    left = (R.sequence(hav, [0.3, 1.6, 2.9]) + R.half_sine(0.06, 0.5, x0=4.3)  # two k
+            + R.flat_top(0.07, 0.4, 0.5, x0=5.0) + R.circular_arc(0.05, 1.0, x0=7.0))
     right = R.sequence(R.half_sine(0.1, 0.9).components[0].shape, [0.5, 1.45, 6.2]) + \
         R.rectangle(0.04, 0.33, x0=4.0001)
     speeds = np.array([5.0, 6.1234, 8.7654])
