@@ -404,9 +404,12 @@ def _assemble_events(sample, shape, dt, ev_parts, grid_jumps, rows):
               "dslope": [np.zeros(jb.size)], "djump": [jd]}
     if tau.size:
         k = np.floor(tau / dt + 1e-9).astype(int)
-        order = np.lexsort((tau, k, ej, eb))
-        eb, ej, tau, vl, vr, k = (a[order] for a in (eb, ej, tau, vl, vr, k))
-        grp = (eb * m + ej) * N1 + k
+        # grouped by (input, road, interval), times increasing: as road_batch lists them
+        grp = (ej * B + eb) * N1 + k
+        d = np.diff(grp)
+        if np.any(d < 0) or np.any((d == 0) & (np.diff(tau) < 0)):
+            order = np.lexsort((tau, k, eb, ej))
+            eb, ej, tau, vl, vr, k, grp = (a[order] for a in (eb, ej, tau, vl, vr, k, grp))
         first = np.r_[True, grp[1:] != grp[:-1]]
         last = np.r_[grp[1:] != grp[:-1], True]
         # previous knot: the grid time t_k (right value) or the previous event's right side
