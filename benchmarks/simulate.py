@@ -1,6 +1,6 @@
 """Benchmark of bumplib's simulator (issue 5): prints one line per target, exits 1 if missed.
 
-Run:  make benchmark   (or .venv/bin/python benchmarks/simulate.py; about 15 s on 2 cores)
+Run:  make benchmark   (or .venv/bin/python benchmarks/simulate.py; about 10 s on 2 cores)
 
 Workload (issue 5): the Viet Dung 2025 8-DoF car + seat (Tab. 1), four half-sine bumps per
 side (Eqs (9)-(10): 0.10 m left, 0.15 m right, 2 m long, staggered), 10 s at dt = 1 ms.
