@@ -129,9 +129,10 @@ class _Windows:
         self.nblk = np.where(self.k_hi >= self.k_lo, self.k_hi // L - self.kb0 + 1, 0)
 
 
-def _harmonic_rows(X, rows, comps, road, block, first, last, V, c, a, x_start,
+def _harmonic_rows(X, rows, comps, road, comp, block, first, last, V, c, a, x_start,
                    lead_time, dt, L, tables):
-    """Rows ``rows`` of X (their road, block and component ``comps``) of sinusoidal shapes.
+    """Rows ``rows`` of X whose component (``comp``: index into the track) is one of the
+    sinusoidal ``comps`` ((index, Placed) pairs); ``road``/``block``: of every row of X.
 
     h = a0 + a_s sin(θ) + a_c cos(θ) at θ = k (x − x0), by angle addition from the phase
     at each row's first sample and per-road tables of cos/sin(k V dt i), i < L: the same
@@ -141,15 +142,15 @@ def _harmonic_rows(X, rows, comps, road, block, first, last, V, c, a, x_start,
     """
     for kw, group in _by_wavenumber(comps):
         sel = rows if len(group) == len(comps) else \
-            rows[np.isin(block.comp[rows], [ci for ci, _ in group])]
-        ci = block.comp[sel]
+            rows[np.isin(comp[rows], [ci for ci, _ in group])]
+        ci = comp[sel]
         par = np.array([(*cp.shape.harmonic[:3], cp.x0) for _, cp in group])
         lut = np.full(_lut_size(comps), -1)
         lut[[g for g, _ in group]] = np.arange(len(group))
         a0, a_s, a_c, x0 = par[lut[ci]].T
         b = road[sel]
         cb = c[b]
-        theta = kw * (x_start + V[b] * (block.k[sel] * L * dt - lead_time) - a - x0)
+        theta = kw * (x_start + V[b] * (block[sel] * L * dt - lead_time) - a - x0)
         st, ct = np.sin(theta), np.cos(theta)
         cosT, sinT = tables[kw]
         whole = sel.size == X.shape[0]           # rows = all of X, in order: no copies
@@ -188,13 +189,6 @@ def _by_wavenumber(comps):
     return groups.items()
 
 
-class _RowIndex:
-    """Per block row of a track: its component (``comp``) and grid block (``k``)."""
-
-    def __init__(self, comp, k):
-        self.comp, self.k = comp, k
-
-
 def _track_rows(j, comps, V, c, a, x_start, lead_time, dt, N1, L, nb, tables, wins,
                 out=None):
     """Block rows (road, input, block, X) of all components of track j, sorted (X written
@@ -227,8 +221,8 @@ def _track_rows(j, comps, V, c, a, x_start, lead_time, dt, N1, L, nb, tables, wi
         hset[[g for g, _ in harmonic]] = True
         rows = np.arange(total) if hset.all() else np.flatnonzero(hset[comp])
         ends_h = [tuple(e[hset[hc]] for e in end) for end in ends]
-        _harmonic_rows(X, rows, harmonic, road, _RowIndex(comp, block), *ends_h, V, c, a,
-                       x_start, lead_time, dt, L, tables)
+        _harmonic_rows(X, rows, harmonic, road, comp, block, *ends_h, V, c, a, x_start,
+                       lead_time, dt, L, tables)
     for g, cp in enumerate(comps):                  # other shapes: their own h, per window
         if harmonic and hset[g]:
             continue

@@ -648,7 +648,7 @@ def forward_axis(sensor: Sensor, phone: bool = True) -> str:
 def specific_force(sensor: Sensor, veh: Vehicle, t, Xs, As, drive, rng_engine):
     """Specific force (N, 3) in the vehicle frame at the sensor, on the step grid ``t``."""
     g = G0
-    z, th, ph = Xs[:, 0], Xs[:, 1], Xs[:, 2]
+    th, ph = Xs[:, 1], Xs[:, 2]          # heave Xs[:, 0] does not enter the specific force
     zdd, thdd, phdd = As[:, 0], As[:, 1], As[:, 2]
     a_long = drive.a_long[::2][: t.size]
     a_lat = drive.a_lat[::2][: t.size]
