@@ -20,7 +20,8 @@ Definitions used below
   (an independent first-order-hold implementation, exact for this road).
 * batches: ``bl.sweep(...)`` including building the road inputs from the profiles, with
   the outputs of the issue's workload only (``check_tyres=False``); one info line gives the
-  rate with the default wheel-lift check (four tyre-force columns more).
+  rate with the default wheel-lift check (four tyre-force columns more), one the time spent
+  building the road inputs alone (``road_batch``, chunks of 64 as in the sweep).
 * cold start: a fresh interpreter running ``import bumplib`` and building every model in
   ``bumplib.models.available()`` from its parameter file.
 
@@ -206,6 +207,20 @@ def batch_roads(model, left, right, peak_sims):
     ns, m = 2 * len(model.coordinates), len(model.inputs)
     report("roads x1000: same, counting x <- Phi x + G u", f"{frac * (ns + 2 * m) / ns:.0%}",
            None, None, "", f"(2 N ns (ns + 2m) per run, {m} inputs at both interval ends)")
+    # where the time goes: the road inputs alone, built chunk by chunk as bl.sweep does
+    L = S._plan(model, DT, OUTPUTS).L
+
+    def roads_only():
+        for i in range(0, len(cases), 64):
+            part = cases.iloc[i:i + 64]
+            sw.road_batch(model, left, right, speed=part["speed"].to_numpy(), t_end=T_END,
+                          dt=DT, left_scale=part["left_scale"].to_numpy(),
+                          right_scale=part["right_scale"].to_numpy(), block=L)
+    per_run = min(timed(roads_only) for _ in range(3)) / len(cases)
+    one = 1.0 / rates["1 process"]
+    report("roads x1000: building the road inputs alone", f"{per_run * 1e6:.0f}", None, None,
+           "us/run", f"({per_run / one:.0%} of the 1-process time, {one * 1e6:.0f} us/run; "
+           "the rest is the scan and the reduction)")
     warnings.simplefilter("ignore", bl.WheelLiftWarning)
     kw["check_tyres"] = True
     best = min(timed(lambda: bl.sweep(model, cases, **kw)) for _ in range(2))

@@ -394,6 +394,26 @@ def test_sweep_speeds_and_parameters_together(qc):
         assert row.z_s_max == pytest.approx(one.max(), rel=1e-10)
 
 
+def test_sweep_in_pieces_as_the_dask_recipe_equals_one_sweep():
+    """The module docstring's recipe for a cluster, with the built-in map standing in
+    for client.map: pieces built from a factory inside the mapped function, then concat."""
+    vd = bl.models.viet_dung_2025
+    cases = bl.sweeps.grid(speed=bl.kmh(np.array([20.0, 25.0, 30.0])), scale=[0.5, 1.0])
+
+    def run(piece):
+        car = vd.build(bl.load_params("viet_dung_2025"))          # model_factory()
+        prof = vd.road_profiles("semi-sine")
+        return bl.sweep(car, piece, outputs=["Z_a_ddot"], reducer="peak", t_end=4.0,
+                        left=prof["left"], right=prof["right"], workers=1)
+
+    pieces = [cases.iloc[i:i + 4] for i in range(0, len(cases), 4)]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", bl.WheelLiftWarning)
+        joined = pd.concat(list(map(run, pieces)), ignore_index=True)
+        whole = run(cases)
+    pd.testing.assert_frame_equal(joined, whole)
+
+
 def test_sweep_in_two_processes_equals_one(car):
     left, right = scaled_layout(1.0, 1.0)
     cases = pd.DataFrame({"speed": np.linspace(5, 10, 9)})
