@@ -925,12 +925,10 @@ class ScanPlan:
         j > i of its block, columns (q, j) as in :attr:`rows_T` (lazy)."""
         if getattr(self, "_kick_rows", None) is None:
             L, p, ns = self.L, self.p, self.ns
-            lower = self._d_idx >= 0
-            Qg = self._CFt[0][np.where(lower, self._d_idx, 0)]          # (i, j, ns, p)
-            Qg[~lower] = 0.0
             K = np.empty((L, ns, ns + p * L))
             K[:, :, :ns] = self.FpT_rev0
-            K[:, :, ns:] = np.transpose(Qg, (0, 2, 3, 1)).reshape(L, ns, p * L)
+            K[:, :, ns:] = self.Q[0].reshape(L, ns, L, p).transpose(0, 1, 3, 2).reshape(
+                L, ns, p * L)                                          # (j, q) -> (q, j)
             self._kick_rows = K
         return self._kick_rows
 
@@ -952,14 +950,6 @@ class ScanPlan:
             self._P_out = np.ascontiguousarray(
                 self.P[0].reshape(self.ns, L, p).transpose(2, 0, 1))
         return self._P_out
-
-    @property
-    def P_flat(self):
-        """(ns, p L): :attr:`P_out` side by side, columns (output, position)."""
-        if getattr(self, "_P_flat", None) is None:
-            self._P_flat = np.ascontiguousarray(self.P_out.transpose(1, 0, 2)).reshape(
-                self.ns, self.p * self.L)
-        return self._P_flat
 
     @staticmethod
     def _taylor_terms(A, B, dt, max_terms=40):
