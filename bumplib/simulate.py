@@ -1152,11 +1152,11 @@ def _scan_outputs(plan: ScanPlan, road: GridRoad, z0=None, skip_flat: bool = Tru
         act = np.ones((Bs, m, nb), bool)
     W = np.zeros((B, nb, ns))
     pieces = []
-    if Bs == 1 and Mb == 1 and s.flags.c_contiguous:     # one road: all wheels per product
+    if Bs == 1 and Mb == 1 and _all_inputs_at_once(act[0]):   # one product, all wheels
         rows = np.flatnonzero(act[0].any(axis=0))
         X = np.empty((rows.size, L * m))
         in_full = rows < nbf
-        X[in_full] = s[0, :nbf * L].reshape(nbf, L * m)[rows[in_full]]
+        X[in_full] = np.ascontiguousarray(s[0, :nbf * L]).reshape(nbf, L * m)[rows[in_full]]
         if tail is not None and not in_full.all():
             X[~in_full] = np.swapaxes(tail[0], 0, 1).reshape(-1)
         zeros = np.zeros(rows.size, int)
@@ -1195,6 +1195,17 @@ def _scan_outputs(plan: ScanPlan, road: GridRoad, z0=None, skip_flat: bool = Tru
     if np.any(plan.Dd):       # columns that feel the road rate directly (tyre forces, q̈_wheel)
         _rdot_columns(plan, road, Y.reshape(B, nb, L * p), s, nb, L, p, N, Mb)
     return Y[:, :N1]
+
+
+def _all_inputs_at_once(act) -> bool:
+    """One road, act (m, nb) its (input, block) pairs with a non-zero sample: True when one
+    product over all inputs' samples does less work than one product per input.
+
+    On a rough road every input is active in every block, and one product saves the
+    per-input overhead; over separate bumps the wheels meet them at different times, and a
+    joint product would multiply the zero samples of the wheels not on a bump.
+    """
+    return bool(act.any(axis=0).sum() * act.shape[0] <= 1.5 * act.sum())
 
 
 def _scan_rows(plan: ScanPlan, road: GridRoad, z0=None, out=None, consume=None,

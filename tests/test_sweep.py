@@ -143,6 +143,33 @@ def test_full_car_trapezoids_and_half_sines(car):
     compare(car, knots, 3.0, outputs=["Z_ddot", "Z_a_ddot", "phi", "tyre_1L"])
 
 
+def rough_knots(model, t_end, dt=1e-3, seed=6):
+    """Knots of a rough road on every wheel (each track a random walk, 1 mm steps)."""
+    t = np.arange(int(round(t_end / dt)) + 1) * dt
+    walk = np.cumsum(np.random.default_rng(seed).normal(size=(t.size, 4)), axis=0) * 1e-3
+    return pd.DataFrame(walk, index=t, columns=model.inputs)
+
+
+@pytest.mark.parametrize("road, joint", [("rough", True), ("bumps", False)])
+def test_one_road_all_inputs_in_one_product_or_one_per_input(car, road, joint, monkeypatch):
+    """The single-road scan multiplies all wheels' samples at once on a rough road and
+    wheel by wheel over separate bumps; both are exact."""
+    if road == "rough":
+        knots = rough_knots(car, 1.5)
+    else:
+        knots = bl.roads.wheel_inputs(car, bl.roads.half_sine(0.1, 2.0, x0=2.0),
+                                      bl.roads.half_sine(0.15, 2.0, x0=6.0), speed=8.0,
+                                      t_end=1.5, dt=1e-3)
+    chosen, decide = [], S._all_inputs_at_once
+
+    def spy(act):
+        chosen.append(decide(act))
+        return chosen[-1]
+    monkeypatch.setattr(S, "_all_inputs_at_once", spy)
+    compare(car, knots, 1.5, outputs=["Z_ddot", "Z_a_ddot", "theta_dot", "tyre_1L"])
+    assert chosen == [joint]
+
+
 # --------------------------------------------------------------------------------------------
 # batches of roads
 
