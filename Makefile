@@ -1,14 +1,15 @@
-# Two commands do everything on a fresh machine with Python 3.11 and make:
+# Two commands do everything on a fresh machine with Python 3.11-3.13 and make:
 #   make reproduce   execute every notebook in place, write results/claims, REPRODUCTION.md, build/
 #   make test        pytest on tests/ and pytest --nbval on notebooks/ (one pytest run)
 # Both create .venv from the pinned requirements.txt if it is absent.
+# Another interpreter: make test PYTHON=python3.13 VENV=.venv-3.13
 PYTHON ?= $(shell command -v python3.11 || command -v python3)
-VENV   := .venv
+VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 NOTEBOOKS := $(sort $(wildcard notebooks/*.ipynb))
 
-.PHONY: reproduce test lab venv clean benchmark
+.PHONY: reproduce test test-portable test-kernel test-pythons lab venv clean benchmark
 
 venv: $(STAMP)
 
@@ -29,6 +30,21 @@ reproduce: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest
+
+# the whole suite under several BLAS kernels / CPU feature sets / thread counts, in a fresh
+# venv set up by the README's pip route (scripts/portable.py says which ran, which were skipped)
+test-portable: $(STAMP)
+	$(BIN)/python scripts/portable.py --python $(PYTHON)
+
+# one numeric environment in the existing venv (CI: make test-kernel KERNEL=nehalem-sse)
+KERNEL ?= nehalem-sse
+test-kernel: $(STAMP)
+	$(BIN)/python scripts/portable.py --venv $(VENV) --kernels $(KERNEL)
+
+# the suite on every supported Python (each in a fresh pip-route venv)
+PYTHONS ?= python3.11 python3.12 python3.13
+test-pythons:
+	set -e; for py in $(PYTHONS); do $$py scripts/portable.py --python $$py --kernels default; done
 
 benchmark: $(STAMP)
 	$(BIN)/python benchmarks/simulate.py

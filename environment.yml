@@ -3,7 +3,7 @@ name: bumplib
 channels:
   - conda-forge
 dependencies:
-  - python=3.11
+  - python>=3.11,<3.14
   - pip
   - numpy=2.3.5
   - scipy=1.16.3

@@ -6,7 +6,7 @@ helpers and the claims ledger.  SI units throughout (convert at the edges with `
 """
 from importlib import import_module
 
-from . import lagrange, ledger, models, numeric, params, roads
+from . import display, lagrange, ledger, models, numeric, params, roads
 from .lagrange import LagrangianSystem
 from .ledger import Ledger
 from .numeric import LinearModel, NonlinearModel, ParameterError
@@ -29,5 +29,5 @@ def __getattr__(name):
 
 
 __all__ = ["LagrangianSystem", "Ledger", "LinearModel", "NonlinearModel", "ParameterError",
-           "Params", "WheelLiftWarning", "kmh", "lagrange", "ledger", "load_params", "models",
+           "Params", "WheelLiftWarning", "display", "kmh", "lagrange", "ledger", "load_params", "models",
            "numeric", "params", "roads", "simulate", "sweep", "sweeps", *_LAZY]

@@ -15,6 +15,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .display import round_frame, sig  # noqa: F401 (sig: the ledger's rounding rule)
+
 COLUMNS = ["id", "location", "quantity", "unit", "published", "ours", "rel_diff", "tolerance",
            "status", "explanation"]
 STATUSES = ("reproduced", "differs", "not-reproducible", "calibrated")
@@ -28,27 +30,6 @@ def repo_root() -> Path:
 def writing_enabled() -> bool:
     """True only under ``make reproduce`` (environment variable BUMPLIB_WRITE_RESULTS=1)."""
     return os.environ.get(WRITE_ENV) == "1"
-
-
-def sig(x, digits: int = 4):
-    """Round a number to ``digits`` significant digits (stable text across BLAS builds)."""
-    if x is None or isinstance(x, (str, bool, np.bool_)):
-        return x
-    x = float(x)
-    if not math.isfinite(x) or x == 0:
-        return x
-    return round(x, digits - 1 - int(math.floor(math.log10(abs(x)))))
-
-
-def round_frame(df: pd.DataFrame, digits: int = 4) -> pd.DataFrame:
-    """Every float cell of a DataFrame rounded to ``digits`` significant digits."""
-    out = df.copy()
-    for c in out.columns:
-        if pd.api.types.is_float_dtype(out[c]):
-            out[c] = out[c].map(lambda v: sig(v, digits))
-        elif out[c].dtype == object:
-            out[c] = out[c].map(lambda v: sig(v, digits) if isinstance(v, float) else v)
-    return out
 
 
 class Ledger:

@@ -135,20 +135,39 @@ class LinearModel:
 
         One row per oscillatory mode (sorted by natural frequency) and per real (overdamped)
         eigenvalue, with the coordinate that dominates its mode shape (largest |φ_i|·√M_ii).
+
+        Ties are decided by a rule, not by rounding (:func:`bumplib.display.leaders`):
+        coordinates whose weights are within 1e-6 of the largest are all named, in
+        coordinate order (``"Z_1R/Z_2R"``: a symmetric pair).  Eigenvalues equal to within
+        1e-6 (a repeated mode, whose shape LAPACK may return as any mixture) get the weights
+        of their whole eigenspace, so both rows carry the same basis-independent label.
+        Rows are ordered by natural frequency (7 significant figures), then label.
         """
+        from .display import TIE_RTOL, leaders, sig
+
         lam, vec = np.linalg.eig(self.state_matrix())
         n = len(self.coordinates)
+        keep = np.flatnonzero(lam.imag >= -1e-12 * np.maximum(np.abs(lam), 1.0))
+        lam, vec = lam[keep], vec[:n, keep]
         scale = np.sqrt(np.diag(self.M))
+        weights = np.empty((lam.size, n))
+        for group in _equal_groups(lam, TIE_RTOL):
+            # an orthonormal basis of the (possibly repeated) eigenspace: its row norms are
+            # the same for any basis LAPACK returns
+            basis = np.linalg.qr(vec[:, group] * scale[:, None])[0]
+            weights[group] = np.sqrt(np.sum(np.abs(basis) ** 2, axis=1))
         rows = []
         for k, l in enumerate(lam):
-            if l.imag < -1e-12:
-                continue
             wn = abs(l)
-            shape = np.abs(vec[:n, k]) * scale
             rows.append({"natural_hz": wn / (2 * math.pi), "damped_hz": abs(l.imag) / (2 * math.pi),
                          "damping_ratio": -l.real / wn if wn > 0 else np.nan,
-                         "dominant": self.coordinates[int(np.argmax(shape))]})
-        return pd.DataFrame(rows).sort_values("natural_hz").reset_index(drop=True)
+                         "dominant": leaders(weights[k], self.coordinates)})
+        df = pd.DataFrame(rows)
+        # equal frequencies are ordered by label, not by the order LAPACK returned them in
+        keys = {"_f": df["natural_hz"].map(lambda v: sig(v, 7)),
+                "_d": df["damped_hz"].map(lambda v: sig(v, 7))}
+        return (df.assign(**keys).sort_values(["_f", "dominant", "_d"], kind="stable")
+                .drop(columns=list(keys)).reset_index(drop=True))
 
     def frequency_response(self, output: str, input: str, f) -> np.ndarray:
         """Complex transfer function from road input ``input`` (m) to ``output`` at f (Hz).
@@ -182,6 +201,18 @@ class LinearModel:
     def __repr__(self):
         return (f"LinearModel({self.name!r}: {len(self.coordinates)} coordinates "
                 f"{self.coordinates}, inputs {self.inputs}, {len(self.outputs)} outputs)")
+
+
+def _equal_groups(lam, rtol):
+    """Indices of ``lam`` grouped by equality within ``rtol`` (relative), in first-seen order."""
+    groups, seen = [], np.zeros(lam.size, bool)
+    for k in range(lam.size):
+        if seen[k]:
+            continue
+        same = np.flatnonzero(~seen & (np.abs(lam - lam[k]) <= rtol * max(abs(lam[k]), 1e-300)))
+        seen[same] = True
+        groups.append(same)
+    return groups
 
 
 # --------------------------------------------------------------------------------------------

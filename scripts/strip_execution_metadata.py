@@ -1,4 +1,8 @@
-"""Remove per-cell execution timestamps so `make reproduce` leaves no diff when nothing changed."""
+"""Remove what differs between runs but is not a result, so `make reproduce` leaves no diff.
+
+Per-cell execution timestamps, and the Python patch version in the notebook metadata (the
+suite runs on Python 3.11-3.13; the stored notebooks should not change with it).
+"""
 import sys
 
 import nbformat
@@ -10,5 +14,7 @@ for path in sys.argv[1:]:
         if "execution" in cell.get("metadata", {}):
             del cell.metadata["execution"]
             changed = True
+    if nb.metadata.get("language_info", {}).pop("version", None) is not None:
+        changed = True
     if changed:
         nbformat.write(nb, path)

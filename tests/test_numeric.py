@@ -91,3 +91,12 @@ def test_environment_yml_pins_equal_requirements():
         if m and m.group(1) != "python":
             env[m.group(1).lower()] = m.group(2)
     assert env == req
+
+
+def test_supported_pythons_are_the_same_everywhere():
+    """pyproject.toml, environment.yml and the README name the same Python versions."""
+    import tomllib
+    req = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["requires-python"]
+    assert req == ">=3.11,<3.14"
+    assert "  - python>=3.11,<3.14" in (ROOT / "environment.yml").read_text().splitlines()
+    assert "Python 3.11, 3.12 and 3.13" in (ROOT / "README.md").read_text()

@@ -94,7 +94,8 @@ def test_iso8608_psd_matches_target():
     ratio = G[band] / target
     assert np.median(ratio) == pytest.approx(1.0, rel=0.15)
     assert np.all((ratio > 0.2) & (ratio < 5))
-    # same seed, same road; different seed, different road
+    # same seed, same road (bit-equal: the same calls on the same inputs in one process);
+    # different seed, different road
     assert np.array_equal(roads.iso8608("B", 50, seed=3).height(x[:100]),
                           roads.iso8608("B", 50, seed=3).height(x[:100]))
     assert not np.allclose(roads.iso8608("B", 50, seed=4).height(x[:100]), h[:100])

@@ -107,6 +107,7 @@ def compare(model, knots, t_end, dt=1e-3, outputs=None, x0=None):
         ref = S.simulate_reference(model, knots, t_end=t_end, dt=dt, outputs=outputs, x0=x0,
                                    check_tyres=False)
     assert list(fast.columns) == list(ref.columns)
+    # bit-equal by construction: both indexes are np.arange(n_steps + 1) * dt
     np.testing.assert_array_equal(fast.index, ref.index)
     close(fast, ref)
     return fast
@@ -244,6 +245,7 @@ def test_road_batch_samples_are_the_profile_heights(car, block):
     rows = road.rows
     bb, kk, jj = np.meshgrid(range(3), range(0, road.n_steps + 1, 7), range(4),
                              indexing="ij")
+    # bit-equal by construction: both read the same stored samples, no arithmetic
     np.testing.assert_array_equal(rows.values(bb.ravel(), kk.ravel(), jj.ravel()),
                                   road.s[bb.ravel(), kk.ravel(), jj.ravel()])
 
@@ -288,6 +290,7 @@ def test_block_rows_merge_sums_shared_blocks_and_checks_order():
                                             np.array([2, 0]), X[2:])])
     assert rows.X.shape == (3, L)
     dense = rows.dense((B, nb * L - 1, m))
+    # bit-equal by construction: integer-valued floats, one addition per shared block
     np.testing.assert_array_equal(dense[1, 8:11, 0], (X[0] + X[2])[:3])
     np.testing.assert_array_equal(dense[0, 8:11, 0], X[1][:3])
     np.testing.assert_array_equal(dense[1, 0:4, 1], X[3])
@@ -306,7 +309,9 @@ def test_outputs_reduced_in_cache_sized_groups_equal_the_whole_batch(car):
     def consume(b0, b1, y):
         got[b0:b1] = y
     S._scan_rows(plan, road, consume=consume, cache_bytes=1.0)    # one road per group
-    np.testing.assert_array_equal(got, whole)
+    # not bit-equal: a BLAS kernel with FMA may round a row differently when the product
+    # has a different number of rows (BLAS promises nothing else), so 1e-12 relative
+    close(got.reshape(-1, 2), whole.reshape(-1, 2), rtol=1e-12)
     dense = S.GridRoad(road.s.copy(), road.dt, road.rdot_end, road.events)
     close(whole.reshape(-1, 2), S.scan_outputs(plan, dense).reshape(-1, 2), rtol=1e-12)
 

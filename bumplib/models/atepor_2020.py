@@ -47,6 +47,7 @@ from ..lagrange import LagrangianSystem, compare_coefficients, dynamicsymbols, \
 from ..numeric import NonlinearModel
 from ..params import Params, load_params
 from .. import roads
+from ..display import ranking as ordered
 
 STANDARD_GRAVITY = 9.80665  # m/s²
 PAPER = "atepor_2020"
@@ -723,7 +724,7 @@ def fold_steps(curve: pd.DataFrame, sweeps: dict, Omega_min: float) -> pd.DataFr
 
 def ranking(table: pd.DataFrame, model: str, column: str) -> str:
     """Humps of ``table.loc[model]`` ordered by ``column``, smallest first: "a < b < c"."""
-    return " < ".join(table.loc[model, column].sort_values().index)
+    return ordered(table.loc[model, column])
 
 
 def humps_figure():
