@@ -6,7 +6,8 @@ helpers and the claims ledger.  SI units throughout (convert at the edges with `
 """
 from importlib import import_module
 
-from . import display, lagrange, ledger, models, numeric, params, roads
+from . import (constants, display, lagrange, ledger, liftoff, models, numeric, params, paths,
+               published, registry, roads)
 from .lagrange import LagrangianSystem
 from .ledger import Ledger
 from .numeric import LinearModel, NonlinearModel, ParameterError
@@ -19,7 +20,7 @@ from .sweeps import sweep  # the function; the batch machinery is bumplib.sweeps
 __version__ = "0.1.0"
 
 # imported on first use: matplotlib (plotting) and the readers are not needed to simulate
-_LAZY = ("plotting", "comfort", "measured", "synthetic")
+_LAZY = ("plotting", "comfort", "measured", "synthetic", "papers")
 
 
 def __getattr__(name):
@@ -29,5 +30,6 @@ def __getattr__(name):
 
 
 __all__ = ["LagrangianSystem", "Ledger", "LinearModel", "NonlinearModel", "ParameterError",
-           "Params", "WheelLiftWarning", "display", "kmh", "lagrange", "ledger", "load_params", "models",
-           "numeric", "params", "roads", "simulate", "sweep", "sweeps", *_LAZY]
+           "Params", "WheelLiftWarning", "constants", "display", "kmh", "lagrange", "ledger",
+           "liftoff", "load_params", "models", "numeric", "params", "paths", "published",
+           "registry", "roads", "simulate", "sweep", "sweeps", *_LAZY]

@@ -74,7 +74,7 @@ import pandas as pd
 import scipy.fft as sfft
 import scipy.signal as sg
 
-STANDARD_GRAVITY = 9.80665  # m/s²
+from .constants import STANDARD_GRAVITY  # m/s²
 
 #: relative jitter of the time step still accepted as even sampling
 SAMPLING_TOLERANCE = 1e-4

@@ -39,6 +39,9 @@ def dynamicsymbols(names: str, level: int = 0):
 
 #: kinds of parameter; numeric models check each value against its kind
 PARAMETER_KINDS = ("mass", "inertia", "stiffness", "damping", "length", "other")
+#: the SI unit of a parameter of each kind
+KIND_UNITS = {"mass": "kg", "inertia": "kg m²", "stiffness": "N/m", "damping": "N s/m",
+              "length": "m", "other": ""}
 
 
 class NotLinearError(ValueError):
@@ -151,6 +154,24 @@ class LagrangianSystem:
             exprs.extend(sm.sympify(v) for v in pos if v is not None and not isinstance(v, str))
         syms = set().union(*(e.free_symbols for e in exprs)) - {t}
         return sorted(syms, key=lambda s: s.name)
+
+    @cached_property
+    def symbols(self) -> dict[str, sm.Basic]:
+        """Every parameter symbol, coordinate and road input by name: ``sys.symbols["M"]``,
+        ``sys.symbols["Z"]`` (a dynamicsymbol), ``sys.symbols["q_1L"]``."""
+        named = {}
+        for s in [*self.parameters, *self.coordinates, *self.inputs]:
+            name = s.name if isinstance(s, sm.Symbol) else name_of(s)
+            if name in named:
+                raise ValueError(f"{self.name}: the name {name!r} is both a parameter and a "
+                                 "coordinate or input")
+            named[name] = s
+        return named
+
+    @property
+    def parameter_units(self) -> dict[str, str]:
+        """The SI unit of every parameter with a kind, by name (:data:`KIND_UNITS`)."""
+        return {s.name: KIND_UNITS[k] for s, k in self.parameter_kinds.items()}
 
     # -- equations -------------------------------------------------------------------------
     @cached_property
@@ -458,7 +479,7 @@ def errata_coverage(diff: pd.DataFrame, curated: pd.DataFrame) -> tuple[pd.DataF
 
 def load_errata(paper: str) -> pd.DataFrame:
     """Read the curated ``data/errata/<paper>.csv`` (see DESIGN.md for the columns)."""
-    from .params import data_dir
+    from .paths import data_dir
 
     path = data_dir() / "errata" / f"{paper}.csv"
     if not path.exists():
@@ -475,6 +496,14 @@ def load_errata(paper: str) -> pd.DataFrame:
     if bad:
         raise ValueError(f"{path}: unknown kind(s) {bad}; use one of {sorted(kinds)}")
     return df
+
+
+def four_wheel_positions(wheelbase, front_left: str, front_right: str, rear_left: str,
+                         rear_right: str) -> dict:
+    """``input_positions`` of a four-wheel car: front tyres at the front axle (0), rear tyres
+    a ``wheelbase`` behind it (m, a number or a symbolic expression), each on its track."""
+    return {front_left: (0, "left"), front_right: (0, "right"),
+            rear_left: (wheelbase, "left"), rear_right: (wheelbase, "right")}
 
 
 def symbols_with_kinds(spec: Mapping[str, str]) -> tuple[list[sm.Symbol], dict]:
@@ -495,6 +524,6 @@ def symbols_with_kinds(spec: Mapping[str, str]) -> tuple[list[sm.Symbol], dict]:
     return out, kinds
 
 
-__all__ = ["LagrangianSystem", "LinearMatrices", "NotLinearError", "normal_form",
-           "compare_coefficients", "errata_coverage", "load_errata", "symbols_with_kinds",
-           "name_of", "dynamicsymbols", "t"]
+__all__ = ["KIND_UNITS", "PARAMETER_KINDS", "LagrangianSystem", "LinearMatrices", "NotLinearError", "normal_form",
+           "compare_coefficients", "errata_coverage", "four_wheel_positions", "load_errata",
+           "symbols_with_kinds", "name_of", "dynamicsymbols", "t"]

@@ -16,15 +16,13 @@ import numpy as np
 import pandas as pd
 
 from .display import round_frame, sig  # noqa: F401 (sig: the ledger's rounding rule)
+from .paths import repo_root
+from .registry import PAPERS
 
 COLUMNS = ["id", "location", "quantity", "unit", "published", "ours", "rel_diff", "tolerance",
            "status", "explanation"]
 STATUSES = ("reproduced", "differs", "not-reproducible", "calibrated")
 WRITE_ENV = "BUMPLIB_WRITE_RESULTS"
-
-
-def repo_root() -> Path:
-    return Path(__file__).resolve().parent.parent
 
 
 def writing_enabled() -> bool:
@@ -117,15 +115,9 @@ def _number(v):
 
 
 # --------------------------------------------------------------------------------------------
-PAPER_TITLES = {
-    "quarter_car": "Primer: quarter car (textbook)",
-    "viet_dung_2025": "Viet Dung, Macko, Ba Ngoc 2025 — 8-DoF full car + seat over staggered bumps",
-    "comsol_full_car": "COMSOL full-car ride-comfort paper (seed 001) — 8-DoF with seat",
-    "skoda_half_car": "Skoda half car with Muksian–Nash passenger (seed 002) — 12 DoF",
-    "atepor_2020": "Atepor 2020 — nonlinear quarter car, three Ghanaian humps",
-    "singh_2023": "Singh & Singh 2023 — 7-DoF full car on rural-road bumps",
-    "iso2631": "ISO 2631-1 comfort evaluation (worked example)",
-}
+def paper_title(paper: str) -> str:
+    """The heading of ``paper`` in ``REPRODUCTION.md``: its registry title, else its id."""
+    return PAPERS[paper].title if paper in PAPERS else paper
 
 
 def _md_cell(v) -> str:
@@ -157,7 +149,7 @@ def build_report(root: Path | None = None) -> str:
         lines.append(f"| {f.stem} | " + " | ".join(str(int(counts.get(s, 0))) for s in STATUSES)
                      + f" | {len(df)} |")
     for paper, df in frames.items():
-        lines += ["", f"## {PAPER_TITLES.get(paper, paper)}", "",
+        lines += ["", f"## {paper_title(paper)}", "",
                   "| " + " | ".join(COLUMNS) + " |", "|" + "---|" * len(COLUMNS)]
         for _, row in df.iterrows():
             lines.append("| " + " | ".join(_md_cell(row[c]) for c in COLUMNS) + " |")
@@ -169,6 +161,10 @@ def write_report(root: Path | None = None) -> Path:
     path = root / "REPRODUCTION.md"
     path.write_text(build_report(root))
     return path
+
+
+__all__ = ["COLUMNS", "Ledger", "STATUSES", "WRITE_ENV", "build_report", "paper_title",
+           "writing_enabled", "write_report"]
 
 
 if __name__ == "__main__":

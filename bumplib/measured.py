@@ -47,8 +47,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-#: standard gravity (m/s²), used to convert readings in g
-G0 = 9.80665
+from .constants import STANDARD_GRAVITY as G0  # m/s², converts readings in g
+from .paths import measured_dir, repo_root
 
 #: resampling refuses gaps longer than this by default (s): a bump impulse lasts ~0.1 s, so
 #: interpolating across a longer gap could invent or erase it
@@ -77,15 +77,6 @@ _NAN_WORDS = {"", "nan", "null", "none", "-", "n/a"}
 
 class FormatError(ValueError):
     """The file is not a recording in any supported format, or its content is invalid."""
-
-
-def repo_root() -> Path:
-    return Path(__file__).resolve().parent.parent
-
-
-def data_dir() -> Path:
-    """``data/measured`` of this checkout."""
-    return repo_root() / "data" / "measured"
 
 
 # =============================================================================================
@@ -537,11 +528,11 @@ def _resolve(path) -> Path:
         if p.is_dir():
             raise FormatError(f"{p} is a directory; pass one recording file")
         return p
-    for base in (repo_root(), data_dir()):
+    for base in (repo_root(), measured_dir()):
         q = base / p
         if q.exists():
             return q
-    raise FileNotFoundError(f"no recording at {path!s} (also looked in {data_dir()})")
+    raise FileNotFoundError(f"no recording at {path!s} (also looked in {measured_dir()})")
 
 
 def sidecar_path(path) -> Path:
@@ -999,7 +990,7 @@ def catalog(directory=None) -> pd.DataFrame:
 
         bl.measured.catalog().query("paper == 'skoda_half_car' and speed_kmh == 20")
     """
-    d = Path(directory) if directory is not None else data_dir()
+    d = Path(directory) if directory is not None else measured_dir()
     rows = []
     for sc in sorted(d.glob("*.json")):
         stem = sc.name.split(".")[0]
@@ -1033,3 +1024,9 @@ def _bump_text(b):
         if k in b:
             parts.append(f"{k[:-2]} {b[k]:g} m")
     return ", ".join(parts)
+
+
+__all__ = ["ACC_UNITS", "BumpPassage", "CATALOG_COLUMNS", "FORMATS", "FormatError", "G0",
+           "MAX_GAP", "Recording", "SPEED_UNITS", "TIME_UNITS", "align", "catalog", "channels",
+           "detect_bump", "detect_format", "estimate_gravity", "read", "sidecar_path",
+           "timing_report"]

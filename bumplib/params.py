@@ -10,12 +10,7 @@ from __future__ import annotations
 import math
 import tomllib
 from collections.abc import Mapping
-from pathlib import Path
-
-
-def data_dir() -> Path:
-    """The repository's ``data/`` folder (bumplib is installed in editable mode)."""
-    return Path(__file__).resolve().parent.parent / "data"
+from .paths import data_dir
 
 
 class Params(Mapping):
@@ -78,6 +73,7 @@ class Params(Mapping):
 
 
 def available() -> list[str]:
+    """The parameter sets in ``data/params``."""
     return sorted(p.stem for p in (data_dir() / "params").glob("*.toml"))
 
 
@@ -94,3 +90,6 @@ def load_params(name: str) -> Params:
              if k not in ("values", "source", "assumptions", "printed")}
     return Params(doc["values"], doc["source"], doc.get("assumptions"), name,
                   doc.get("printed"), extra)
+
+
+__all__ = ["Params", "available", "load_params"]

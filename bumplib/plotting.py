@@ -5,13 +5,28 @@ Paper-style time-series panels, frequency-response plots, and :func:`savefig`, w
 """
 from __future__ import annotations
 
-
 import matplotlib.pyplot as plt
 import numpy as np
 
-from .ledger import repo_root, writing_enabled
+from .ledger import writing_enabled
+from .paths import repo_root
 
+#: the project style: screen resolution of a figure (saved PNGs use ``savefig``'s dpi) and
+#: the light grid every panel gets
 DPI = 80
+GRID = {"alpha": 0.3}
+
+
+def subplots(nrows: int = 1, ncols: int = 1, *, figsize=None, dpi: int = DPI,
+             grid: bool = True, **kwargs):
+    """``plt.subplots`` in the project style: :data:`DPI` and a light :data:`GRID` on every
+    panel (``grid=False`` for images and bar charts that draw their own).  Every figure of
+    bumplib and its papers starts here; ``kwargs`` go to ``plt.subplots`` unchanged."""
+    fig, axes = plt.subplots(nrows, ncols, figsize=figsize, dpi=dpi, **kwargs)
+    if grid:
+        for ax in np.atleast_1d(axes).flat:
+            ax.grid(**GRID)
+    return fig, axes
 
 
 def savefig(fig, paper: str, name: str, dpi: int = 110):
@@ -35,8 +50,8 @@ def time_panels(results, columns, labels=None, units=None, scale=None, title=Non
         results = {None: results}
     cols = list(columns)
     nrows = int(np.ceil(len(cols) / ncols))
-    fig, axes = plt.subplots(nrows, ncols, sharex=sharex, squeeze=False,
-                             figsize=figsize or (6.4 * ncols, 1.9 * nrows + 0.6), dpi=DPI)
+    fig, axes = subplots(nrows, ncols, sharex=sharex, squeeze=False,
+                         figsize=figsize or (6.4 * ncols, 1.9 * nrows + 0.6))
     for ax, col in zip(axes.flat, cols):
         for label, df in results.items():
             y = df[col] * (scale or {}).get(col, 1.0)
@@ -44,7 +59,6 @@ def time_panels(results, columns, labels=None, units=None, scale=None, title=Non
         ylabel = (labels or {}).get(col, col)
         unit = (units or {}).get(col)
         ax.set_ylabel(f"{ylabel} [{unit}]" if unit else ylabel)
-        ax.grid(alpha=0.3)
         if xlim:
             ax.set_xlim(*xlim)
     for ax in axes.flat[len(cols):]:
@@ -62,7 +76,7 @@ def time_panels(results, columns, labels=None, units=None, scale=None, title=Non
 def frequency_response(model, pairs, f=None, title=None, db=False):
     """|H(f)| for ``pairs = [(output, input, label), ...]`` on log axes."""
     f = np.logspace(-1, 1.5, 400) if f is None else np.asarray(f)
-    fig, ax = plt.subplots(figsize=(6.4, 3.6), dpi=DPI)
+    fig, ax = subplots(figsize=(6.4, 3.6), grid=False)
     for output, inp, label in pairs:
         H = np.abs(model.frequency_response(output, inp, f))
         ax.loglog(f, H, label=label or f"{output}/{inp}")
@@ -115,8 +129,8 @@ def overlay_measured(rec, simulated=None, columns=("ax", "ay", "az"), sim_column
             mid = float(data.index[len(data) // 2])
         zoom = (mid - zoom_width / 2, mid + zoom_width / 2)
     label = recording_label(rec)
-    fig, axes = plt.subplots(len(cols), 2, figsize=(10, 1.9 * len(cols) + 0.8), dpi=DPI,
-                             squeeze=False, gridspec_kw={"width_ratios": [2, 1]})
+    fig, axes = subplots(len(cols), 2, figsize=(10, 1.9 * len(cols) + 0.8), squeeze=False,
+                         gridspec_kw={"width_ratios": [2, 1]})
     for i, c in enumerate(cols):
         for j, ax in enumerate(axes[i]):
             ax.plot(data.index, data[c], lw=0.8, color="C0", label=label)
@@ -124,7 +138,6 @@ def overlay_measured(rec, simulated=None, columns=("ax", "ay", "az"), sim_column
             if simulated is not None and sc in getattr(simulated, "columns", []):
                 ax.plot(simulated.index + shift, simulated[sc], lw=1.0, color="C3",
                         label=sim_label)
-            ax.grid(alpha=0.3)
             if j == 1:
                 ax.set_xlim(*zoom)
         axes[i, 0].axvspan(*zoom, color="0.85", zorder=0)
@@ -142,3 +155,7 @@ def overlay_measured(rec, simulated=None, columns=("ax", "ay", "az"), sim_column
         fig.suptitle(title)
     fig.tight_layout()
     return fig, axes
+
+
+__all__ = ["DPI", "GRID", "frequency_response", "overlay_measured", "recording_label",
+           "savefig", "subplots", "time_panels"]

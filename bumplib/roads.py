@@ -18,6 +18,8 @@ from typing import Callable, Sequence
 import numpy as np
 import pandas as pd
 
+from .constants import STANDARD_GRAVITY
+
 #: speeds above this (m/s) are refused as probably given in km/h
 MAX_PLAUSIBLE_SPEED = 70.0
 
@@ -544,3 +546,35 @@ def wheel_inputs(model, left: Profile | None = None, right: Profile | None = Non
     knots = pd.DataFrame(data, index=pd.Index(t_all, name="t"))
     knots.attrs["speed"] = V
     return knots
+
+
+# --------------------------------------------------------------------------------------------
+# speed over a bump (energy balance)
+
+def speed_at_top(v0: float, height: float, g: float = STANDARD_GRAVITY) -> float:
+    """Speed on top of a rise (m/s) when kinetic energy turns into potential energy:
+    ``v_top = sqrt(v0² − 2 g h)`` (Viet Dung 2025 Eqs (13)-(14)).
+
+    ``v0`` in m/s, ``height`` in m.  Rotational energy of the wheels and the suspension are
+    ignored, as in the paper.
+    """
+    v0, h = float(v0), float(height)
+    if v0 <= 0 or h < 0:
+        raise ValueError(f"need v0 > 0 m/s and height >= 0 m, got v0={v0}, height={h}")
+    disc = v0**2 - 2 * g * h
+    if disc < 0:
+        raise ValueError(f"a vehicle at {v0:g} m/s cannot climb {h:g} m "
+                         f"(needs v0 >= {math.sqrt(2 * g * h):.3f} m/s)")
+    return math.sqrt(disc)
+
+
+def speed_loss(v0: float, height: float, g: float = STANDARD_GRAVITY) -> float:
+    """Δv = v0 − sqrt(v0² − 2 g h) (m/s), Viet Dung 2025 Eq. (15): see :func:`speed_at_top`.
+    """
+    return float(v0) - speed_at_top(v0, height, g)
+
+
+__all__ = ["MAX_PLAUSIBLE_SPEED", "Placed", "Profile", "Roughness", "Shape", "arc_radius",
+           "check_speed", "circular_arc", "flat", "flat_top", "half_sine", "haversine",
+           "iso8608", "iso8608_psd", "kmh", "ramp", "rectangle", "sequence", "speed_at_top",
+           "speed_loss", "step", "trapezoid", "wheel_inputs", "wheel_tracks"]

@@ -26,6 +26,7 @@ import numpy as np
 import pandas as pd
 import scipy.linalg as sla
 
+from .liftoff import lift_event
 from .numeric import LinearModel, NonlinearModel
 
 
@@ -309,18 +310,15 @@ def _check_tyre(model, wheel, oname, force, tk, stacklevel=4):
     as a table) is ``{"wheel", "t_first_s", "min_total_force_N", "static_force_N"}``, or
     None when the tyre stays loaded.
     """
-    static = model.outputs[oname].static
-    total = static + force
-    if total.min() >= 0:
-        return None
-    i = int(np.argmax(total < 0))
-    warnings.warn(
-        f"{model.name}: tyre force at {wheel} becomes tensile at t = {tk[i]:.3f} s "
-        f"(minimum total {total.min():.0f} N, static {static:.0f}"
-        " N): the wheel leaves the road and the linear result is not physical "
-        "there", WheelLiftWarning, stacklevel=stacklevel)
-    return {"wheel": wheel, "t_first_s": float(tk[i]), "min_total_force_N": float(total.min()),
-            "static_force_N": float(static)}
+    ev = lift_event(model, wheel, force, tk)
+    if ev is not None:
+        warnings.warn(
+            f"{model.name}: tyre force at {wheel} becomes tensile at "
+            f"t = {ev['t_first_s']:.3f} s (minimum total {ev['min_total_force_N']:.0f} N, "
+            f"static {ev['static_force_N']:.0f}"
+            " N): the wheel leaves the road and the linear result is not physical "
+            "there", WheelLiftWarning, stacklevel=stacklevel)
+    return ev
 
 
 _DISC_CACHE: dict = {}
@@ -1520,3 +1518,10 @@ def _simulate_nonlinear(model: NonlinearModel, knots: Knots, n_steps, dt, x0,
         cols[name] = r[:, j]
     cols.update(model.evaluate_outputs(X, r, rdot, acc))
     return pd.DataFrame(cols, index=pd.Index(tk, name="t"))
+
+
+__all__ = ["BlockRows", "Discretisation", "GridRoad", "Knots", "ScanPlan", "WheelLiftWarning",
+           "blas_threads", "column_names", "default_block", "foh_matrices", "forcing_terms",
+           "grid_road", "linear_scan", "output_rows", "recursion", "recursion_reference",
+           "scan_outputs", "set_blas_threads", "simulate", "simulate_reference", "snap_to_grid",
+           "state_space"]

@@ -30,7 +30,8 @@ clearance), asymmetric digressive dampers (rebound ≈ 2.5 × bump, slope × 0.4
 velocity), tyre enveloping (the road under a tyre is the mean over its contact patch,
 ``Profile.enveloped``).  The speed follows Viet Dung 2025 Eq. (13) applied to the rise of the
 centre of gravity, v(x)² = v0² − 2 g z_G(x) with z_G the static rigid-body CG lift over the
-(enveloped) road (Eqs (14)–(15) then give the loss at the top: :func:`speed_at_top`), plus a
+(enveloped) road (Eqs (14)–(15) then give the loss at the top:
+:func:`bumplib.roads.speed_at_top`), plus a
 slow random speed modulation by the driver; engine vibration (2nd engine order) and steering
 wander (lateral acceleration v ψ̇) make x and y non-zero.  Integrated with fixed-step RK4 at
 2 ms (all runs batched into one array), deterministic.
@@ -74,10 +75,10 @@ from pathlib import Path
 import numpy as np
 
 from . import roads
+from .constants import STANDARD_GRAVITY as G0
 
 GENERATOR = "bumplib.synthetic"
 VERSION = "1.0"
-G0 = 9.80665
 LICENCE = "CC-BY-4.0"
 
 #: integration step (s) and the settling time simulated before the record starts (s)
@@ -334,19 +335,6 @@ def scenarios() -> list[Scenario]:
 # =============================================================================================
 # roads and speed
 # =============================================================================================
-def speed_at_top(v0: float, h: float) -> float:
-    """Viet Dung 2025 Eq. (14): v_top = sqrt(v0² − 2 g h) (m/s) for a rise h (m)."""
-    disc = v0**2 - 2 * G0 * h
-    if disc <= 0:
-        raise ValueError(f"v0 = {v0} m/s cannot climb {h} m without power")
-    return math.sqrt(disc)
-
-
-def speed_loss(v0: float, h: float) -> float:
-    """Viet Dung 2025 Eq. (15): Δv = v0 − v_top (m/s)."""
-    return v0 - speed_at_top(v0, h)
-
-
 def bump_profile(b: dict, x0: float) -> roads.Profile:
     shape = b["shape"]
     if shape == "trapezoid":
@@ -1011,12 +999,23 @@ def compare_dirs(a, b) -> list[str]:
 
 
 def main(argv=None):
-    from .measured import data_dir
+    from .paths import measured_dir
 
-    out = Path(argv[0]) if argv else data_dir()
+    out = Path(argv[0]) if argv else measured_dir()
     paths = generate(out)
     total = sum(p.stat().st_size for p in paths)
     print(f"wrote {len(paths)} files ({total / 1e6:.2f} MB) to {out}")
+
+
+
+__all__ = ["APP", "Batch", "DT", "Drive", "EXT", "G0", "GENERATOR", "LICENCE", "LIGHT", "MEMS",
+           "Occupant", "PHONE_FROM_SENSOR", "SEAT_REAR_LEFT", "SEAT_REAR_RIGHT", "SETTLE",
+           "SMALL", "SUV", "Scenario", "Sensor", "VERSION", "Vehicle", "bump_profile",
+           "compare_dirs", "forward_axis", "generate", "integrate", "main", "make_drive",
+           "measure", "mount_matrix", "render", "sample_times", "scenarios", "shipped_files",
+           "sidecar", "simulate_all", "specific_force", "wheel_centre_path", "write_generic",
+           "write_phyphox", "write_phyphox_zip", "write_physics_toolbox", "write_sensor_logger",
+           "write_sensorlog"]
 
 
 if __name__ == "__main__":  # pragma: no cover

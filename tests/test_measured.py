@@ -9,6 +9,7 @@ import pandas as pd
 import pytest
 
 from bumplib import measured as ms
+from bumplib.paths import measured_dir
 
 matplotlib.use("Agg")
 
@@ -271,7 +272,7 @@ def test_every_shipped_file_reads_and_is_labelled_synthetic():
         rec = ms.read(row.path, channel=ch)
         assert rec.format == row.format
         assert rec.is_synthetic and "synthetic" in rec.label
-        sc = json.loads(ms.sidecar_path(ms.data_dir() / row.file).read_text())
+        sc = json.loads(ms.sidecar_path(measured_dir() / row.file).read_text())
         for key in ("source", "generator", "generator_version", "seed", "app", "format",
                     "placement", "vehicle", "speed_kmh", "bump", "sample_rate_hz", "licence",
                     "paper", "scenario"):

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import bumplib as bl
+from bumplib.constants import STANDARD_GRAVITY
 from bumplib.numeric import ParameterError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -43,7 +44,7 @@ def test_linear_model_rejects_bad_matrices():
 
 def test_static_tyre_load_is_the_weight(p):
     m = bl.models.quarter_car.build(p)
-    assert m.outputs["tyre_force"].static == pytest.approx((p["m_s"] + p["m_u"]) * 9.80665)
+    assert m.outputs["tyre_force"].static == pytest.approx((p["m_s"] + p["m_u"]) * STANDARD_GRAVITY)
 
 
 def test_frequency_response_limits(p):

@@ -6,6 +6,7 @@ from scipy.signal import welch
 
 import bumplib as bl
 from bumplib import roads
+from bumplib.constants import STANDARD_GRAVITY
 
 
 @pytest.mark.parametrize("make, crest", [
@@ -116,3 +117,18 @@ def test_clear_errors():
     with pytest.raises(ValueError, match="unknown ISO 8608 class"):
         roads.iso8608("Z")
     assert bl.kmh(36) == pytest.approx(10.0)
+
+
+def test_speed_loss_is_viet_dung_eq_13_15():
+    """Kinetic energy into potential energy: v_top = sqrt(v0² − 2 g h), Δv = v0 − v_top."""
+    v0, h, g = 30 / 3.6, 0.15, STANDARD_GRAVITY
+    assert g == 9.80665                                  # g_n, ISO 80000-3: its one literal
+    assert roads.speed_at_top(v0, h) == pytest.approx(np.sqrt(v0**2 - 2 * g * h), rel=1e-12)
+    assert roads.speed_loss(v0, h) == pytest.approx(v0 - np.sqrt(v0**2 - 2 * g * h))
+    # Viet Dung 2025 Sec. 4: 30 km/h over the 0.15 m bump loses 0.64 km/h
+    assert roads.speed_loss(v0, h) * 3.6 == pytest.approx(0.6423, abs=1e-4)
+    assert roads.speed_loss(v0, 0.0) == 0.0
+    with pytest.raises(ValueError, match="cannot climb"):
+        roads.speed_at_top(1.0, 1.0)
+    with pytest.raises(ValueError, match="v0 > 0"):
+        roads.speed_loss(-1.0, 0.1)

@@ -5,20 +5,21 @@ import math
 import numpy as np
 import pytest
 
-from bumplib import measured, roads
+from bumplib import registry, roads
 from bumplib import synthetic as syn
+from bumplib.paths import measured_dir
 
 
 def test_shipped_files_regenerate_byte_identical(tmp_path):
     """Every shipped synthetic file and sidecar is exactly what its seed produces."""
     syn.generate(tmp_path)
-    shipped = syn.shipped_files(measured.data_dir())
+    shipped = syn.shipped_files(measured_dir())
     assert len(shipped) == 2 * len(syn.scenarios())
-    assert syn.compare_dirs(tmp_path, measured.data_dir()) == []
+    assert syn.compare_dirs(tmp_path, measured_dir()) == []
 
 
 def test_data_measured_is_small_and_labelled():
-    d = measured.data_dir()
+    d = measured_dir()
     total = sum(p.stat().st_size for p in d.iterdir() if p.is_file())
     assert total < 3e6
     for p in syn.shipped_files(d):
@@ -27,16 +28,7 @@ def test_data_measured_is_small_and_labelled():
             assert meta["source"] == "synthetic"
             assert meta["generator"] == syn.GENERATOR and meta["generator_version"] == syn.VERSION
             assert (d / meta["file"]).exists() and ".synthetic." in meta["file"]
-            assert meta["paper"] in {"viet_dung_2025", "comsol_full_car", "skoda_half_car",
-                                     "atepor_2020", "singh_2023"}
-
-
-def test_speed_loss_is_viet_dung_eq_14_15():
-    v0, h, g = 30 / 3.6, 0.15, 9.80665
-    assert syn.speed_at_top(v0, h) == pytest.approx(math.sqrt(v0**2 - 2 * g * h), rel=1e-12)
-    assert syn.speed_loss(v0, h) == pytest.approx(v0 - math.sqrt(v0**2 - 2 * g * h))
-    with pytest.raises(ValueError, match="cannot climb"):
-        syn.speed_at_top(1.0, 1.0)
+            assert meta["paper"] in {p.id for p in registry.with_errata()}
 
 
 def test_ride_rates_reproduce_the_target_frequencies():
