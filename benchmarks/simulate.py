@@ -66,10 +66,11 @@ def report(name, value, target, ok, unit="", note=""):
 # --------------------------------------------------------------------------------------------
 def workload():
     """Model and road of the issue: Viet Dung 2025 Tab. 1 car, four semi-sine bumps per side."""
-    vd = bl.models.viet_dung_2025
-    model = vd.build(bl.load_params("viet_dung_2025"))
+    from bumplib.papers import viet_dung_2025 as vd
+    vdm = bl.models.viet_dung_2025
+    model = vdm.build(bl.load_params("viet_dung_2025"))
     prof = vd.road_profiles("semi-sine")                 # Eqs (9)-(10)
-    return model, vd.system(), prof["left"], prof["right"], "Viet Dung 2025 8-DoF + seat (Tab. 1)"
+    return model, vdm.system(), prof["left"], prof["right"], "Viet Dung 2025 8-DoF + seat (Tab. 1)"
 
 
 # --------------------------------------------------------------------------------------------

@@ -16,15 +16,16 @@ the columns asked for.  Three layers:
 Examples::
 
     import bumplib as bl
-    vd = bl.models.viet_dung_2025
-    car = vd.build(bl.load_params("viet_dung_2025"))
+    from bumplib.models import viet_dung_2025 as vdm     # the model declaration
+    from bumplib.papers import viet_dung_2025 as vd      # the paper's roads and runs
+    car = vdm.build(bl.load_params("viet_dung_2025"))
     prof = vd.road_profiles("semi-sine")                 # four bumps per side, Eqs (9)-(10)
     cases = bl.sweeps.grid(speed=bl.kmh(np.arange(10, 55, 5)), scale=[0.5, 1, 1.5])
     res = bl.sweep(car, cases, outputs=["Z_ddot", "Z_a_ddot"], reducer=["peak", "a_w"],
                    t_end=10.0, left=prof["left"], right=prof["right"])
     # many vehicles, one road: parameter columns + the symbolic system
     stiff = bl.sweeps.grid(K_1L=[1.5e4, 1.8e4, 2.1e4], C_a=[1500.0, 2500.0])
-    res2 = bl.sweep(car, stiff, outputs=["Z_a_ddot"], t_end=10.0, system=vd.system(),
+    res2 = bl.sweep(car, stiff, outputs=["Z_a_ddot"], t_end=10.0, system=vdm.system(),
                     road=vd.road_inputs(car, "semi-sine"))
 
 (``bl.sweeps`` is this module; ``bl.sweep`` is its :func:`sweep` function.)

@@ -7,23 +7,19 @@ import pytest
 import sympy as sm
 
 import bumplib as bl
-from bumplib.lagrange import NotLinearError, errata_coverage, load_errata
-from bumplib.models import atepor_2020 as at
+from bumplib.lagrange import NotLinearError, load_errata
+from bumplib.models import atepor_2020 as atm
+from bumplib.papers import atepor_2020 as at
+from bumplib.papers import atepor_2020_mms as MMS
+
+PAPER = "atepor_2020"
 
 
-@pytest.fixture(scope="module")
-def sym():
-    return at.system()
-
-
-def test_errata_table_is_current(sym):
-    # the equations of motion AND the slow flow Eqs. (21)-(24): one errata row per differing
-    # coefficient of either diff, and no row naming a term that no diff finds
-    diff = pd.concat([sym.errata(at.printed_equations()), at.eta_diff()], ignore_index=True)
-    uncovered, stale = errata_coverage(diff, load_errata("atepor_2020"))
-    assert uncovered.empty, uncovered
-    assert stale.empty, stale
-    assert len(at.errata_diff()) == len(diff) == 5 + 49
+def test_errata_diff_covers_equations_and_slow_flow(sym, errata_diff):
+    # the equations of motion AND the slow flow Eqs. (21)-(24): the errata table covers both
+    diff = pd.concat([sym.errata(atm.printed_equations()), MMS.eta_diff()], ignore_index=True)
+    pd.testing.assert_frame_equal(errata_diff, diff)
+    assert len(diff) == 5 + 49
 
 
 def test_slow_flow_errata_rows_say_what_is_extra():
@@ -31,7 +27,7 @@ def test_slow_flow_errata_rows_say_what_is_extra():
     eta = er[er["equation"].str.contains("eta")]
     assert len(eta) == 49 and set(eta["kind"]) == {"extra-term"} and set(eta["corrected"]) == {"0"}
     # the printed coefficient is recorded, and the explanation names the reason
-    printed = at.eta_diff().set_index(["equation", "term"])["printed"]
+    printed = MMS.eta_diff().set_index(["equation", "term"])["printed"]
     for row in eta.itertuples():
         assert row.printed == printed[(row.equation, row.term)]
         assert any(k in row.explanation for k in ("no slow flow", "second order in damping",
@@ -39,7 +35,7 @@ def test_slow_flow_errata_rows_say_what_is_extra():
 
 
 def test_errata_finds_the_forcing_and_damper_defects(sym):
-    diff = sym.errata(at.printed_equations()).set_index(["equation", "term"])
+    diff = sym.errata(atm.printed_equations()).set_index(["equation", "term"])
     assert diff.loc[("Eq. (2)", "y"), "derived"] == "-k_2"
     assert diff.loc[("Eq. (2)", "y_dot"), "derived"] == "-c_2"
     assert diff.loc[("Eq. (1)", "x1_dot"), "printed"] == "-c_1"
@@ -52,7 +48,7 @@ def test_nonlinear_system_refuses_matrices(sym):
 
 def test_linear_part_symmetric_and_definite():
     # the model is nonlinear; its linear part (k1 -> 0) must have proper matrices
-    sym = at.system()
+    sym = atm.system()
     p = bl.load_params("atepor_2020")
     x1, x2 = sym.coordinates
     (y,) = sym.inputs
@@ -86,7 +82,7 @@ def test_wheel_equation_by_hand(sym):
 
 
 def test_preloaded_spring_force():
-    sym = at.system(preload=True)
+    sym = atm.system(preload=True)
     (k_1, delta) = sm.symbols("k_1 delta_s")
     x1, x2 = sym.coordinates
     # spring force on the body = -(k1 (δ - Δ)^3 - k1 δ^3) measured from the loaded position
@@ -135,7 +131,7 @@ def test_omega_eq6_and_printed_factor():
 
 
 def test_multiple_scales_slow_flow_is_duffing():
-    mms = at.multiple_scales()
+    mms = MMS.multiple_scales()
     m_2, k_1, c_1, c_2 = sm.symbols("m_2 k_1 c_1 c_2")
     wn, sigma, Y = sm.symbols("omega_n sigma Y", positive=True)
     r, s = mms["symbols"]["r"], mms["symbols"]["s"]
@@ -154,7 +150,7 @@ def test_multiple_scales_slow_flow_is_duffing():
 
 
 def test_eta_comparison_counts():
-    d = at.eta_diff()
+    d = MMS.eta_diff()
     counts = d.groupby("equation").size()
     assert counts[["Eq. (21) eta1", "Eq. (22) eta2"]].sum() == 27
     assert counts[["Eq. (23) eta3", "Eq. (24) eta4"]].sum() == 22
@@ -166,13 +162,13 @@ def test_eta_comparison_counts():
 def test_frc_peak_and_jumps():
     p = bl.load_params("atepor_2020").replace(c_1=37.5, c_2=0.0, k_1=2e7)
     Y = 5e-4
-    df = at.frequency_response_curve(p, Y)
-    f = at.frc_params(p, Y)
+    df = MMS.frequency_response_curve(p, Y)
+    f = MMS.frc_params(p, Y)
     assert df["a"].max() == pytest.approx(f["wn"] * Y / (2 * f["mu"]), rel=1e-3)
-    jumps = at.jump_points(p, Y)
+    jumps = MMS.jump_points(p, Y)
     assert len(jumps) == 2 and (~df["stable"]).any()
     # heavily damped corrected set: no fold
-    assert at.jump_points(bl.load_params("atepor_2020"), 0.05).empty
+    assert MMS.jump_points(bl.load_params("atepor_2020"), 0.05).empty
 
 
 def test_hump_profile_rejects_unknown():
@@ -191,13 +187,13 @@ def test_thin_knots_keeps_the_road_exact():
 
 def test_crossing_runs_and_reports_lift_off():
     p = bl.load_params("atepor_2020")
-    res = at.crossing(at.build(p, preload=True), "circular hump", t_end=2.0)
+    res = at.crossing(atm.build(p, preload=True), "circular hump", t_end=2.0)
     met = at.crossing_metrics(res, p)
     assert 0.05 < met["x1_peak [m]"] < 0.2 and met["min tyre force [N]"] > 0
 
 
 def test_body_cartesian_amplitudes_by_hand():
-    mms = at.multiple_scales()
+    mms = MMS.multiple_scales()
     m_1, k_1, c_1 = sm.symbols("m_1 k_1 c_1")
     wn = sm.Symbol("omega_n", positive=True)
     r, s = mms["symbols"]["r"], mms["symbols"]["s"]
@@ -210,7 +206,7 @@ def test_body_cartesian_amplitudes_by_hand():
 
 
 def test_slow_flow_jacobian_and_stability():
-    mms = at.multiple_scales()
+    mms = MMS.multiple_scales()
     r, s = mms["symbols"]["r"], mms["symbols"]["s"]
     m_2, k_1, c_1, c_2 = sm.symbols("m_2 k_1 c_1 c_2")
     wn, sigma, Y = sm.symbols("omega_n sigma Y", positive=True)
@@ -221,8 +217,8 @@ def test_slow_flow_jacobian_and_stability():
     assert sm.expand(J.det() - (mu**2 + u * (u - 2 * kap * (r**2 + s**2)))) == 0
     # numerically: the middle branch of the illustration curve is unstable, the others stable
     p = bl.load_params("atepor_2020").replace(c_1=37.5, c_2=0.0, k_1=2e7)
-    df = at.frequency_response_curve(p, 5e-4)
-    f = at.frc_params(p, 5e-4)
+    df = MMS.frequency_response_curve(p, 5e-4)
+    f = MMS.frc_params(p, 5e-4)
     det = f["mu"] ** 2 + (df["sigma"] - f["kappa"] * df["a"] ** 2) * \
         (df["sigma"] - 3 * f["kappa"] * df["a"] ** 2)
     assert ((det > 0) == df["stable"]).all() and 0 < (~df["stable"]).sum() < len(df) / 2
@@ -230,25 +226,25 @@ def test_slow_flow_jacobian_and_stability():
 
 def test_tab3_is_not_a_solution_of_the_printed_eta():
     for params in (at.printed_params(), bl.load_params("atepor_2020")):
-        res = at.tab3_residuals(params)
+        res = MMS.tab3_residuals(params)
         assert (res["eta at Tab. 3"].abs() > 0.4 * res["largest single term"]).all()
     # and the residual is a real evaluation: at p = q = r = s = 0 every η is zero
-    eta = at.printed_eta()
+    eta = MMS.printed_eta()
     z = dict.fromkeys(sm.symbols("p q r s", real=True), 0)
     assert all(e.subs(z) == 0 for e in eta.values())
 
 
 def test_sweep_reports_unsettled_steps():
     p = bl.load_params("atepor_2020").replace(c_1=37.5, c_2=0.0, k_1=2e7)
-    m = at.build(p)
+    m = atm.build(p)
     # started from rest, 3 periods is far from settled (decay time 1/μ ≈ 1.9 s ≈ 18 periods)
-    short = at.harmonic_sweep(m, 5e-4, [58.0], settle_periods=3, measure_periods=3)
+    short = MMS.harmonic_sweep(m, 5e-4, [58.0], settle_periods=3, measure_periods=3)
     assert abs(short["x2_drift"].iloc[0]) > 0.05 * short["x2_amp"].iloc[0]
 
 
 def test_numeric_curve_satisfies_the_derived_frc_and_body_amplitude():
     # frequency_response_curve evaluates closed forms; they must satisfy the SymPy results
-    mms = at.multiple_scales()
+    mms = MMS.multiple_scales()
     p = bl.load_params("atepor_2020").replace(c_1=37.5, c_2=0.0, k_1=2e7)
     Y = 5e-4
     names = ("m_1", "m_2", "k_1", "c_1", "c_2")
@@ -258,7 +254,7 @@ def test_numeric_curve_satisfies_the_derived_frc_and_body_amplitude():
     vals.update({wn: math.sqrt(p["k_2"] / p["m_2"]), Ys: Y})
     frc = sm.lambdify((a, sigma), mms["frc"].subs(vals), "numpy")
     body = sm.lambdify(a, mms["body"].subs(vals), "numpy")
-    df = at.frequency_response_curve(p, Y)
+    df = MMS.frequency_response_curve(p, Y)
     scale = (vals[wn] * Y / (2 * df["a"])) ** 2                  # size of the terms
     assert np.all(np.abs(frc(df["a"].to_numpy(), df["sigma"].to_numpy())) < 1e-9 * scale)
     assert np.allclose(body(df["a"].to_numpy()), df["body"].to_numpy(), rtol=1e-12)

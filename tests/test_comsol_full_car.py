@@ -5,38 +5,18 @@ import pytest
 import sympy as sm
 
 import bumplib as bl
-from bumplib.lagrange import errata_coverage, load_errata, t
-from bumplib.models import comsol_full_car as cf
+from bumplib.lagrange import t
+from bumplib.models import comsol_full_car as cfm
+from bumplib.papers import comsol_full_car as cf
 
 PAPER = "comsol_full_car"
 SPEED = bl.kmh(36)  # Sec. I-D: 36 km/h
 
 
-@pytest.fixture(scope="module")
-def params():
-    return bl.load_params(PAPER)
-
-
-@pytest.fixture(scope="module")
-def model(params):
-    return cf.build(params)
-
-
-@pytest.fixture(scope="module")
-def diff():
-    return cf.system().errata(cf.printed_equations())
-
-
-def test_errata_table_is_current(diff):
-    uncovered, stale = errata_coverage(diff, load_errata(PAPER))
-    assert uncovered.empty, f"diff rows missing from data/errata/{PAPER}.csv:\n{uncovered}"
-    assert stale.empty, f"errata rows the diff no longer finds:\n{stale}"
-
-
-def test_heave_and_wheel_equations_printed_correctly(diff):
+def test_heave_and_wheel_equations_printed_correctly(errata_diff):
     for label in ("Eq. (1) heave", "Eq. (4) Z_u1", "Eq. (7) Z_u4"):
-        assert label not in set(diff["equation"])
-    assert set(diff["equation"]) == {"Eq. (2) pitch", "Eq. (3) roll", "Eq. (5) Z_u2",
+        assert label not in set(errata_diff["equation"])
+    assert set(errata_diff["equation"]) == {"Eq. (2) pitch", "Eq. (3) roll", "Eq. (5) Z_u2",
                                       "Eq. (6) Z_u3", "Eq. (8) seat"}
 
 
@@ -52,8 +32,10 @@ def test_matrices_symmetric_and_definite(model):
 
 def _by_hand():
     """Roll equation and front-left wheel equation written from the free-body forces."""
-    p, _ = cf.symbols()
-    (Z, th, Ph, u1, u2, u3, u4, u5), (d1, d2, d3, d4) = cf.coordinates()
+    s = cfm.system()
+    p = s.symbols
+    Z, th, Ph, u1, u2, u3, u4, u5 = s.coordinates
+    d1, d2, d3, d4 = s.inputs
     D = lambda f: f.diff(t)  # noqa: E731
     geo = {1: (p["a"], -p["c"]), 2: (p["a"], p["d"]), 3: (-p["b"], -p["c"]),
            4: (-p["b"], p["d"]), 5: (p["e"], p["f"])}
@@ -69,7 +51,7 @@ def _by_hand():
 
 @pytest.mark.parametrize("coord", ["Phi", "Z_u2", "theta"])
 def test_derivation_matches_free_body_forces(coord):
-    derived = cf.system().equation(coord)
+    derived = cfm.system().equation(coord)
     assert sm.simplify(sm.expand(derived - _by_hand()[coord])) == 0
 
 
@@ -117,7 +99,7 @@ def test_left_wheels_only_and_rear_delay(params, model):
 
 def test_unknown_parameter_refused(params):
     with pytest.raises(bl.ParameterError, match="unknown"):
-        cf.model_params({**params, "K_s6": 1.0})
+        cfm.model_params({**params, "K_s6": 1.0})
 
 
 def test_calibrate_one_unknown_stays_at_the_stored_optimum(params):

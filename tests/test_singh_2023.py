@@ -7,30 +7,13 @@ import pytest
 import sympy as sm
 
 import bumplib as bl
-from bumplib.lagrange import errata_coverage, load_errata, t
-from bumplib.models import singh_2023 as S
+from bumplib.constants import STANDARD_GRAVITY
+from bumplib.lagrange import load_errata, t
+from bumplib.models import singh_2023 as SM
+from bumplib.papers import singh_2023 as S
+from bumplib.papers import singh_2023_claims as SC
 
-
-@pytest.fixture(scope="module")
-def sym():
-    return S.system()
-
-
-@pytest.fixture(scope="module")
-def params():
-    return bl.load_params("singh_2023")
-
-
-@pytest.fixture(scope="module")
-def model(params):
-    return S.build(params)
-
-
-def test_errata_table_is_current(sym):
-    diff = sym.errata(S.printed_equations())
-    uncovered, stale = errata_coverage(diff, load_errata("singh_2023"))
-    assert uncovered.empty, f"diff rows missing from data/errata/singh_2023.csv:\n{uncovered}"
-    assert stale.empty, f"errata rows the diff no longer finds:\n{stale}"
+PAPER = "singh_2023"
 
 
 def test_errata_kinds_match_coefficients(sym):
@@ -59,9 +42,9 @@ def test_matrices_symmetric_and_definite(model):
 
 def test_front_left_wheel_by_hand(sym):
     """Newton for the FL wheel: m_uf z̈ = −k_f(z_fl − z_c) − c_f(ż_fl − ż_c) − k_t(z_fl − r) − c_t(ż_fl − ṙ)."""
-    p = S.parameters()[0]
-    z, th, ph, zfl, *_ = S.coordinates()
-    r = S.inputs()[0]
+    p = sym.symbols
+    z, th, ph, zfl, *_ = sym.coordinates
+    r = sym.inputs[0]
     zc = z - p["a"] * th + p["tw_f"] / 2 * ph
     d = lambda f: f.diff(t)  # noqa: E731
     expected = (p["m_uf"] * zfl.diff(t, 2) + p["k_f"] * (zfl - zc) + p["c_f"] * (d(zfl) - d(zc))
@@ -71,27 +54,27 @@ def test_front_left_wheel_by_hand(sym):
 
 def test_bounce_and_pitch_by_hand(sym):
     """Body bounce and pitch: sums of the four suspension forces and their moments."""
-    p = S.parameters()[0]
-    z, th, ph, *wh = S.coordinates()
-    zc = S.corner_heights(z, th, ph)
+    p = sym.symbols
+    z, th, ph, *wh = sym.coordinates
+    zc = SM.corner_heights(z, th, ph)
     d = lambda f: f.diff(t)  # noqa: E731
     F = {w: p["k_" + w[0]] * (zc[w] - q) + p["c_" + w[0]] * (d(zc[w]) - d(q))
-         for w, q in zip(S.WHEELS, wh)}
+         for w, q in zip(SM.WHEELS, wh)}
     bounce = p["m_s"] * z.diff(t, 2) + sum(F.values())
     # nose-down pitch: a force F pushing the body down at x (forward of G) pitches it nose-down
     arm = {"fl": p["a"], "fr": p["a"], "rl": -p["b"], "rr": -p["b"]}
-    pitch = p["I_p"] * th.diff(t, 2) - sum(arm[w] * F[w] for w in S.WHEELS)
+    pitch = p["I_p"] * th.diff(t, 2) - sum(arm[w] * F[w] for w in SM.WHEELS)
     assert sm.simplify(sym.equation("z") - sm.expand(bounce)) == 0
     assert sm.simplify(sym.equation("theta") - sm.expand(pitch)) == 0
 
 
 def test_static_equilibrium_carries_the_weight(model, params):
     """Tyre preloads add up to the total weight and split by the lever rule."""
-    st = {w: model.outputs[f"tyre_force_{w}"].static for w in S.WHEELS}
+    st = {w: model.outputs[f"tyre_force_{w}"].static for w in SM.WHEELS}
     total = params["m_s"] + 2 * params["m_uf"] + 2 * params["m_ur"]
-    assert math.isclose(sum(st.values()), total * 9.80665, rel_tol=1e-9)
+    assert math.isclose(sum(st.values()), total * STANDARD_GRAVITY, rel_tol=1e-9)
     front_body = params["m_s"] * params["b"] / (params["a"] + params["b"]) / 2
-    assert math.isclose(st["fl"], (front_body + params["m_uf"]) * 9.80665, rel_tol=1e-9)
+    assert math.isclose(st["fl"], (front_body + params["m_uf"]) * STANDARD_GRAVITY, rel_tol=1e-9)
 
 
 def test_published_transcription():
@@ -103,7 +86,7 @@ def test_published_transcription():
 
 
 def test_flag_rows_finds_the_contradictions():
-    f = S.flag_rows()
+    f = SC.flag_rows()
     rules = set(f["rule"])
     assert {"table vs text", "negative time", "implausibly large", "time out of order",
             "two die-out times"} <= rules
@@ -116,16 +99,16 @@ def test_flag_rows_finds_the_contradictions():
     assert any("-0.55" in d for d in f["detail"])
 
 
-def test_die_out_time_definitions():
+def test_settling_time_definitions():
     tt = np.linspace(0, 10, 10001)
     z = 0.1 * np.exp(-tt) * np.cos(2 * np.pi * tt)
     # envelope 0.1 e^{-t} falls below 2 % of 0.1 at t = ln 50 = 3.91 s; the last excursion
     # above the band is a cosine crest before that
-    d2 = S.die_out_time(tt, z, 0.02)
+    d2 = S.settling_time(tt, z, 0.02)
     assert 3.0 < d2 <= math.log(50) + 1e-3
-    assert S.die_out_time(tt, z, 0.05) < d2
-    assert S.die_out_time(tt, z, 0.0005, relative=False) > d2
-    assert math.isnan(S.die_out_time(tt, np.cos(tt), 0.02))
+    assert S.settling_time(tt, z, 0.05) < d2
+    assert S.settling_time(tt, z, 0.0005, relative=False) > d2
+    assert math.isnan(S.settling_time(tt, np.cos(tt), 0.02))
 
 
 def test_lobes_and_secondary_extrema():
@@ -193,14 +176,14 @@ def test_peak_ratios_match_single_runs(model):
 def test_errata_groups_are_consistent():
     """Every row gets a group; each wheel equation lacks exactly the six body coefficients."""
     er = load_errata("singh_2023")
-    groups = er.apply(S.errata_group, axis=1)
-    assert set(groups) <= set(S.ERRATA_GROUPS)
-    body = er[groups == S.ERRATA_GROUPS[0]]
+    groups = er.apply(SC.errata_group, axis=1)
+    assert set(groups) <= set(SC.ERRATA_GROUPS)
+    body = er[groups == SC.ERRATA_GROUPS[0]]
     assert (body.groupby("equation").size() == 6).all() and body["equation"].nunique() == 7
     assert (body["printed"] == "0").all()
-    w2w = er[groups == S.ERRATA_GROUPS[3]]
+    w2w = er[groups == SC.ERRATA_GROUPS[3]]
     assert (w2w["kind"] == "extra-term").all()
-    summary = S.errata_summary(er)
+    summary = SC.errata_summary(er)
     assert summary["rows"].sum() == len(er)
     # explanations are specific: no two rows of Eqs (13)-(14) share one
     eq1314 = er[er["equation"].isin(["Eq. (13)", "Eq. (14)"]) & (er["term"] != "")]
@@ -213,7 +196,7 @@ def test_claim_first_rows_statuses():
     base = pd.DataFrame({"peak": pub.index.get_level_values("height").to_numpy(float),
                          "die_2pct": pub["time"].to_numpy(float)}, index=pub.index)
     led = bl.Ledger("singh_2023")
-    ids = S.claim_first_rows(led, base, 0.10, "test")
+    ids = SC.claim_first_rows(led, base, 0.10, "test")
     fr = led.frame().set_index("id")
     assert len(ids) == 60 and set(ids) == set(fr.index)
     # Tab. 7 125 km/h peak: text says 0.42 m -> contradiction; 0.100 m / 25 km/h die-out: two times

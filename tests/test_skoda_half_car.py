@@ -7,29 +7,20 @@ import pytest
 import sympy as sm
 
 import bumplib as bl
-from bumplib.lagrange import errata_coverage, load_errata, t
-from bumplib.models import skoda_half_car as sk
+from bumplib.constants import STANDARD_GRAVITY
+from bumplib.lagrange import t
+from bumplib.models import skoda_half_car as skm
+from bumplib.papers import skoda_half_car as sk
+
+PAPER = "skoda_half_car"
 
 
-@pytest.fixture(scope="module")
-def params():
-    return bl.load_params("skoda_half_car")
+@pytest.fixture
+def diff(errata_diff):
+    return errata_diff
 
 
-@pytest.fixture(scope="module")
-def model(params):
-    return sk.build(params)
-
-
-@pytest.fixture(scope="module")
-def diff():
-    return sk.system().errata(sk.printed_equations())
-
-
-def test_errata_table_is_current(diff):
-    uncovered, stale = errata_coverage(diff, load_errata("skoda_half_car"))
-    assert uncovered.empty, uncovered.to_string()
-    assert stale.empty, stale.to_string()
+def test_errata_diff_finds_the_rear_sign_and_tyre_damping(diff):
     # the diff is not empty: Eq. (7) has the rear pitch sign error and misses b_2
     assert set(diff["term"]) == {"q10_dot", "q3_dot", "q20_dot", "q4_dot", "phi", "phi_dot"}
 
@@ -48,8 +39,9 @@ def test_matrices_symmetric_and_definite(model):
 
 
 def _sym():
-    p = sk.parameter_symbols()
-    q, r = sk.coordinate_symbols()
+    s = skm.system()
+    p = s.symbols
+    q, r = s.coordinates, s.inputs
     return p, dict(zip([s.func.__name__ for s in q + r], q + r))
 
 
@@ -65,7 +57,7 @@ def test_heave_equation_by_hand():
     heave = p["m"] * q1.diff(t, 2) - (F_front + F_rear + F_drv + F_pas)
     pitch = (p["J"] * phi.diff(t, 2) - (p["L_1"] * F_front - p["L_2"] * F_rear
                                         - p["L_3"] * F_drv - p["L_4"] * F_pas))
-    sym = sk.system()
+    sym = skm.system()
     assert sm.simplify(sym.equation("q1") - heave) == 0
     assert sm.simplify(sym.equation("phi") - pitch) == 0
 
@@ -76,15 +68,15 @@ def test_rear_axle_equation_by_hand():
     d = lambda f: f.diff(t)  # noqa: E731
     expected = (2 * p["m_2"] * q4.diff(t, 2) - 2 * p["k_2"] * (q20 - q4) - 2 * p["b_2"] * d(q20 - q4)
                 + 2 * p["k_1r"] * (q4 - q1 + p["L_2"] * phi) + 2 * p["b_1"] * d(q4 - q1 + p["L_2"] * phi))
-    assert sm.simplify(sk.system().equation("q4") - expected) == 0
+    assert sm.simplify(skm.system().equation("q4") - expected) == 0
 
 
 def test_printed_rear_sign_breaks_symmetry():
     """With Eq. (7) as printed, K[q4, phi] is the negative of the derived K[phi, q4]."""
-    sym = sk.system()
+    sym = skm.system()
     K = sym.matrices().K
     p, c = _sym()
-    printed = sk.printed_equations()["Eq. (7) q4"][1]
+    printed = skm.printed_equations()["Eq. (7) q4"][1]
     expr = sm.expand(printed.rhs - printed.lhs)
     k_printed = -expr.coeff(c["phi"])
     assert sm.simplify(k_printed + K[1, 3]) == 0 and sm.simplify(K[3, 1] - K[1, 3]) == 0
@@ -92,7 +84,7 @@ def test_printed_rear_sign_breaks_symmetry():
 
 def test_static_loads_carry_total_weight(model, params):
     loads = sk.static_axle_loads(model)
-    assert math.isclose(loads.sum(), sk.total_mass(params) * 9.80665, rel_tol=1e-9)
+    assert math.isclose(loads.sum(), sk.total_mass(params) * STANDARD_GRAVITY, rel_tol=1e-9)
     # Tab. 1 axle loads place the CG L_1 = L F_rear / (F_front + F_rear) behind the front axle
     pr = params.extra.get("printed") or params.printed
     L1_tab1 = pr["wheelbase_tab1"] * pr["rear_axle_load"] / (pr["front_axle_load"]
@@ -125,7 +117,7 @@ def test_rear_input_is_delayed_by_wheelbase(model):
 
 
 def test_head_force_equals_head_mass_times_acceleration(params):
-    m = sk.build(sk.as_simulated(params))
+    m = skm.build(sk.as_simulated(params))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         res = sk.run_speeds(m, speeds_kmh=(30,), t_end=3.0)[30]
@@ -148,7 +140,7 @@ def test_recording_alignment_recovers_a_known_shift(params):
 
     from bumplib.measured import Recording
 
-    m = sk.build(sk.as_simulated(params))
+    m = skm.build(sk.as_simulated(params))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         sims = sk.run_speeds(m, speeds_kmh=(20,), t_end=3.0)
@@ -189,6 +181,6 @@ def test_fig13_14_names_the_recording_source():
 
 
 def test_infer_speed_refuses_a_bracket_without_crossing(params):
-    m = sk.build(sk.as_simulated(params))
+    m = skm.build(sk.as_simulated(params))
     with pytest.raises(ValueError, match="not crossed"):
         sk.infer_speed(m, "F_rear_pp", 1e6, (20.0, 21.0))

@@ -429,11 +429,11 @@ def test_sweep_speeds_and_parameters_together(qc):
 def test_sweep_in_pieces_as_the_dask_recipe_equals_one_sweep():
     """The module docstring's recipe for a cluster, with the built-in map standing in
     for client.map: pieces built from a factory inside the mapped function, then concat."""
-    vd = bl.models.viet_dung_2025
+    from bumplib.papers import viet_dung_2025 as vd
     cases = bl.sweeps.grid(speed=bl.kmh(np.array([20.0, 25.0, 30.0])), scale=[0.5, 1.0])
 
     def run(piece):
-        car = vd.build(bl.load_params("viet_dung_2025"))          # model_factory()
+        car = bl.models.viet_dung_2025.build(bl.load_params("viet_dung_2025"))  # model_factory()
         prof = vd.road_profiles("semi-sine")
         return bl.sweep(car, piece, outputs=["Z_a_ddot"], reducer="peak", t_end=4.0,
                         left=prof["left"], right=prof["right"], workers=1)

@@ -5,21 +5,17 @@ import pytest
 import sympy as sm
 
 import bumplib as bl
-from bumplib.lagrange import errata_coverage, load_errata, t
-from bumplib.models import viet_dung_2025 as vd
+from bumplib.constants import STANDARD_GRAVITY
+from bumplib.lagrange import t
+from bumplib.liftoff import min_tyre_forces
+from bumplib.models import viet_dung_2025 as vdm
+from bumplib.papers import viet_dung_2025 as vd
+
+PAPER = "viet_dung_2025"
 
 
-@pytest.fixture(scope="module")
-def model():
-    return vd.build(bl.load_params("viet_dung_2025"))
-
-
-def test_errata_table_is_current():
-    diff = vd.system().errata(vd.printed_equations())
-    uncovered, stale = errata_coverage(diff, load_errata("viet_dung_2025"))
-    assert uncovered.empty, uncovered
-    assert stale.empty, stale
-    assert len(diff) == 8  # two coefficients per legible wheel equation (Eq. (5) dampers)
+def test_errata_diff_size(errata_diff):
+    assert len(errata_diff) == 8  # two coefficients per legible wheel equation (Eq. (5) dampers)
 
 
 def test_matrices_symmetric_and_definite(model):
@@ -34,8 +30,8 @@ def test_matrices_symmetric_and_definite(model):
 def test_static_tyre_loads_sum_to_weight(model):
     p = bl.load_params("viet_dung_2025")
     total = sum(model.outputs[o].static for o in model.tyre_forces.values())
-    mass = p["M"] + p["m_a"] + sum(p[f"m_{w}"] for w in vd.WHEELS)
-    assert total == pytest.approx(mass * 9.80665, rel=1e-9)
+    mass = p["M"] + p["m_a"] + sum(p[f"m_{w}"] for w in vdm.WHEELS)
+    assert total == pytest.approx(mass * STANDARD_GRAVITY, rel=1e-9)
 
 
 def test_input_positions(model):
@@ -45,13 +41,13 @@ def test_input_positions(model):
 
 def test_body_equation_by_hand():
     """Heave equation written by hand from the forces of Eqs (1)-(4)."""
-    s = vd.system()
-    p = vd.parameters()[0]
-    Z, th, ph, *wheels, Za = vd.coordinates()
-    W = dict(zip(vd.WHEELS, wheels))
-    zs = vd.corner_heights(Z, th, ph)
+    s = vdm.system()
+    p = s.symbols
+    Z, th, ph, *wheels, Za = s.coordinates
+    W = dict(zip(vdm.WHEELS, wheels))
+    zs = vdm.corner_heights(Z, th, ph)
     d = lambda f: f.diff(t)  # noqa: E731
-    susp = sum(p[f"K_{w}"] * (zs[w] - W[w]) + p[f"C_{w}"] * d(zs[w] - W[w]) for w in vd.WHEELS)
+    susp = sum(p[f"K_{w}"] * (zs[w] - W[w]) + p[f"C_{w}"] * d(zs[w] - W[w]) for w in vdm.WHEELS)
     seat = p["K_a"] * (Za - zs["c"]) + p["C_a"] * d(Za - zs["c"])
     hand = p["M"] * Z.diff(t, 2) + susp - seat
     assert sm.simplify(s.equation("Z") - hand) == 0
@@ -66,13 +62,13 @@ def test_body_equation_by_hand():
 
 
 def test_newton_reconstruction_equals_lagrange():
-    s = vd.system()
-    for i, (c, e) in enumerate(vd.newton_equations().items()):
+    s = vdm.system()
+    for i, (c, e) in enumerate(vdm.newton_equations().items()):
         assert sm.simplify(sm.expand(e.lhs - e.rhs) - s.equations()[i]) == 0, c
 
 
 def test_printed_forces_differ_only_in_dampers():
-    good, bad = vd.forces(), vd.forces(printed=True)
+    good, bad = vdm.forces(), vdm.forces(printed=True)
     differ = sorted(k for k in good if sm.simplify(good[k] - bad[k]) != 0)
     assert differ == ["F_C1L", "F_C1R", "F_C2L", "F_C2R", "F_Ca"]
 
@@ -110,7 +106,7 @@ def test_unilateral_equals_linear_while_in_contact(model):
     """Semi-sine bumps keep every tyre loaded, so the unilateral run is the linear one."""
     nl = vd.simulate_unilateral(model, "semi-sine", t_end=3.0)
     lin = bl.simulate(model, vd.road_inputs(model, "semi-sine", t_end=3.0), t_end=3.0)
-    assert vd.min_tyre_forces(model, nl).min() > 0
+    assert min_tyre_forces(model, nl).min() > 0
     for c in ("Z", "theta", "phi", "Z_a", "Z_1R"):
         assert np.max(np.abs(nl[c] - lin[c])) < 1e-4 * np.max(np.abs(lin[c])), c  # road sampled at dt in lin
 
@@ -119,15 +115,8 @@ def test_unilateral_tyre_never_pulls(model):
     nl = vd.simulate_unilateral(model, "rectangle", t_end=3.0)
     lin = bl.simulate(model, vd.road_inputs(model, "rectangle", t_end=3.0), t_end=3.0,
                       check_tyres=False)
-    assert vd.min_tyre_forces(model, lin).min() < -1000      # linear tyre pulls the wheel
-    assert vd.min_tyre_forces(model, nl).min() == pytest.approx(0.0, abs=1e-6)
-
-
-def test_speed_loss():
-    # Eq. (14)-(15): 30 km/h over 0.15 m
-    assert vd.speed_loss(30 / 3.6, 0.15) * 3.6 == pytest.approx(0.6423, abs=1e-4)
-    with pytest.raises(ValueError, match="cannot climb"):
-        vd.speed_loss(1.0, 0.15)
+    assert min_tyre_forces(model, lin).min() < -1000      # linear tyre pulls the wheel
+    assert min_tyre_forces(model, nl).min() == pytest.approx(0.0, abs=1e-6)
 
 
 def test_phone_kinematics_match_seat_mount(model):
@@ -152,6 +141,6 @@ def test_burst_count_counts_bursts():
 
 
 def test_max_wheel_acceleration():
-    df = pd.DataFrame({f"Z_{w}_ddot": [0.0, k + 1.0] for k, w in enumerate(vd.WHEELS)})
+    df = pd.DataFrame({f"Z_{w}_ddot": [0.0, k + 1.0] for k, w in enumerate(vdm.WHEELS)})
     df["Z_2R_ddot"] = [-9.0, 0.0]
     assert vd.max_wheel_acceleration(df) == 9.0

@@ -18,12 +18,14 @@ from __future__ import annotations
 
 from functools import lru_cache
 
-import sympy as sm
-
+from ..constants import STANDARD_GRAVITY_SYMBOLIC as STANDARD_GRAVITY
 from ..lagrange import LagrangianSystem, dynamicsymbols, symbols_with_kinds, t
 from ..numeric import from_system
+from ..registry import paper
 
-STANDARD_GRAVITY = sm.Float(9.80665)  # m/s², ISO 80000-3
+PAPER = paper("quarter_car")
+COORDINATES = ("z_s", "z_u")
+INPUTS = ("r",)
 
 
 @lru_cache(maxsize=None)
@@ -50,3 +52,6 @@ def system() -> LagrangianSystem:
 def build(params):
     """Numeric :class:`~bumplib.numeric.LinearModel` for a parameter set (SI)."""
     return from_system(system(), params)
+
+
+__all__ = ["COORDINATES", "INPUTS", "PAPER", "build", "system"]

@@ -1,0 +1,474 @@
+"""Viet Dung, Macko & Ba Ngoc 2025: the reproduction (notebook 01).
+
+Everything notebook 01 needs beyond the model declaration
+(:mod:`bumplib.models.viet_dung_2025`): the staggered bump roads of Sec. 2.2 (Eqs (7)-(12))
+and their check against the legible printed rows (``data/published/viet_dung_2025/``), the
+linear model with tyres that can only push (lift-off), the six figures per profile of
+Sec. 3.2 (Figs 5-22), the qualitative claims' helpers, and the Sec. 4 test drives with a
+phone on the rear seat.  Speed loss over a bump (Eqs (13)-(15)) is
+:func:`bumplib.roads.speed_loss`; lift-off reports are in :mod:`bumplib.liftoff`.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import sympy as sm
+
+from .. import published, roads
+from ..constants import STANDARD_GRAVITY
+from ..models.viet_dung_2025 import PAPER, WHEELS, system
+from ..simulate import Knots, simulate
+
+def parameter_table(params) -> pd.DataFrame:
+    """Tab. 1 for display: value (SI), unit and whether an assumption applies, one row per name."""
+    unit = system().parameter_units
+    names = [n for n in params if n in unit]
+    return pd.DataFrame({"value (SI)": [params[n] for n in names], "unit": [unit[n] for n in names],
+                         "assumed / note": ["yes, see below" if n in params.assumptions else ""
+                                            for n in names]},
+                        index=pd.Index(names, name="Tab. 1"))
+
+
+# --------------------------------------------------------------------------------------------
+# roads, Eqs (7)-(12)
+
+#: the printed tables are exact for 30 km/h (0.24 s = 2 m / V, 0.336 s = (a_1 + a_2) / V);
+#: Tab. 1 prints V = 8.33 m/s, i.e. 30 km/h rounded
+SPEED = 30 / 3.6
+
+BUMP_LENGTH = 2.0                 # m, Sec. 2.2 "both with a width of 2 m" (0.24 s at V)
+
+HEIGHTS = {"left": 0.10, "right": 0.15}   # m, Sec. 2.2
+
+FIRST_BUMP_TIME = {"left": 1.2, "right": 1.8}   # s, front wheels, Eqs (7), (9)-(12)
+
+BUMP_PERIOD = 1.44                # s between bumps on one side (12 m at 30 km/h)
+
+N_BUMPS = 4
+
+TRAPEZOID_STEP = 0.02             # m, Eq. (7) "0.02 (t = 1.2 s)"
+
+TRAPEZOID_RAMP_TIME = 0.096       # s, Eq. (7) ramp 1.2 < t < 1.296 s
+
+TRAPEZOID_PLATEAU_TIME = 0.048    # s, Eq. (7) plateau 1.296 <= t <= 1.344 s
+
+KINDS = ("trapezoid", "semi-sine", "rectangle")
+
+
+def bump(kind: str, side: str, x0: float = 0.0, speed: float = SPEED,
+         step: float = TRAPEZOID_STEP):
+    """One bump of Sec. 2.2 as a road profile starting at x0 (m).
+
+    trapezoid (Eqs (7)-(8)): 0.02 m vertical step, ramp over 0.096 s · V = 0.8 m, plateau
+    over 0.048 s · V = 0.4 m, ramp down, 0.02 m step down; on the left the ramp rises at
+    (0.1 − 0.02)/0.096 = 5/6 m/s in time (printed "5t/6 − 0.98").  The right side (0.15 m)
+    is not legible; with the same step and lengths its ramp rises at 0.13/0.096 = 65/48 m/s,
+    which reproduces the one legible right-hand intercept "… − 4.3675" (3.24 < t s).
+    semi-sine (Eqs (9)-(10)): h sin(π u / 2 m), i.e. h sin(13.09 (t − t0)) at 30 km/h.
+    rectangle (Eqs (11)-(12)): height h over 2 m, steps at both ends.
+    ``step`` (m) changes the trapezoid's vertical faces (an exercise: 0 removes them).
+    """
+    if side not in HEIGHTS:
+        raise ValueError(f"side must be 'left' or 'right', got {side!r}")
+    h = HEIGHTS[side]
+    if kind == "trapezoid":
+        return roads.trapezoid(h, TRAPEZOID_RAMP_TIME * speed, TRAPEZOID_PLATEAU_TIME * speed,
+                               initial_step=step, x0=x0)
+    if kind == "semi-sine":
+        return roads.half_sine(h, BUMP_LENGTH, x0=x0)
+    if kind == "rectangle":
+        return roads.rectangle(h, BUMP_LENGTH, x0=x0)
+    raise ValueError(f"unknown bump kind {kind!r}; use one of {KINDS}")
+
+
+def bump_positions(side: str, speed: float = SPEED) -> list:
+    """Road positions (m) of the bump starts on one track, front axle at x = 0 at t = 0."""
+    return [speed * (FIRST_BUMP_TIME[side] + k * BUMP_PERIOD) for k in range(N_BUMPS)]
+
+
+def road_profiles(kind: str, speed: float = SPEED, align: bool = False,
+                  step: float = TRAPEZOID_STEP) -> dict:
+    """``{"left": Profile, "right": Profile}``: four bumps per track, staggered (Sec. 2.2).
+
+    ``align=True`` puts the right bumps where the left ones are (an exercise)."""
+    out = {}
+    for side in ("left", "right"):
+        pos = bump_positions("left" if align else side, speed)
+        prof = roads.Profile([])
+        for x0 in pos:
+            prof = prof + bump(kind, side, x0, speed, step)
+        out[side] = prof
+    return out
+
+
+def road_inputs(model, kind: str, speed: float = SPEED, t_end: float = 10.0,
+                dt: float = 1e-3, patch_length: float | None = None,
+                align: bool = False, step: float = TRAPEZOID_STEP):
+    """Knots of q_1L, q_1R, q_2L, q_2R (m) for one profile kind; rear delay (a_1 + a_2)/V."""
+    prof = road_profiles(kind, speed, align, step)
+    return roads.wheel_inputs(model, left=prof["left"], right=prof["right"], speed=speed,
+                              t_end=t_end, dt=dt, patch_length=patch_length)
+
+
+def printed_road_rows() -> pd.DataFrame:
+    """The legible rows of Eqs (7)-(12) as printed (``data/published/viet_dung_2025/
+    road_rows.csv``): equation, kind, input, value (an expression in t), t_lo, lo_closed,
+    t_hi, hi_closed, note.  Rows that contradict themselves or cannot be read are not there;
+    they are in ``data/errata/viet_dung_2025.csv``."""
+    rows = published.read(PAPER.id, "road_rows")
+    return rows.assign(note=rows["note"].fillna(""))
+
+
+def check_road_rows(knots_by_kind: dict, t_end: float = 10.0, n_inner: int = 9) -> pd.DataFrame:
+    """Compare knots ``{kind: DataFrame}`` with every legible printed row.
+
+    Inside each interval ``n_inner`` points are compared with the knots' value; at a closed
+    end the printed value must equal one of the two one-sided limits (a step sits there).
+    Returns the rows with ``max_error`` (m).
+    """
+    rows = printed_road_rows()
+    errs = []
+    for _, r in rows.iterrows():
+        kn = knots_by_kind[r["kind"]]
+        k = Knots(kn.index.to_numpy(float), kn[[r["input"]]].to_numpy(float))
+        f = sm.lambdify(sm.Symbol("t"), sm.sympify(r["value"]), "numpy")
+        value = lambda tt: np.broadcast_to(f(tt), np.shape(tt)).astype(float)  # noqa: E731
+        hi = min(r["t_hi"], t_end)
+        err = 0.0
+        if hi > r["t_lo"]:
+            tt = np.linspace(r["t_lo"], hi, n_inner + 2)[1:-1]
+            err = float(np.max(np.abs(k.right(tt)[0][:, 0] - value(tt))))
+        for end, closed in ((r["t_lo"], r["lo_closed"]), (r["t_hi"], r["hi_closed"])):
+            if closed and np.isfinite(end):
+                tt = np.array([end])
+                v = value(tt)[0]
+                lim = min(abs(k.left(tt)[0][0, 0] - v), abs(k.right(tt)[0][0, 0] - v))
+                err = max(err, float(lim))
+        errs.append(err)
+    return rows.assign(max_error=errs)
+
+
+# --------------------------------------------------------------------------------------------
+# unilateral tyres (lift-off check)
+
+def _track_functions(model, kind, speed, patch_length, align, profiles=None):
+    """Per input: (a, placed bumps of its track); kink times; step times."""
+    prof = profiles if profiles is not None else road_profiles(kind, speed, align)
+    tracks, bounds, steps = [], [], []
+    for name in model.inputs:
+        a, side = model.input_positions[name]
+        p = prof[side]
+        tracks.append((a, p.components))
+        bp = p.breakpoints()
+        if patch_length:
+            bp = np.concatenate([bp - patch_length / 2, bp + patch_length / 2])
+        else:
+            steps.extend((x + a) / speed for x in p.steps())
+        bounds.extend((bp + a) / speed)
+    return tracks, np.asarray(bounds), np.unique(np.round(steps, 12))
+
+
+def _segment_road(tracks, speed, patch_length, t0, t1):
+    """Fast r(t), ṙ(t) (arrays (k, m)) valid on one smooth segment [t0, t1] of the road."""
+    lp = patch_length or 0.0
+    parts = []
+    for a, comps in tracks:
+        s0, s1 = speed * t0 - a - lp / 2, speed * t1 - a + lp / 2
+        mid = speed * (t0 + t1) / 2 - a
+        if lp:
+            active = [c for c in comps if c.x1 > s0 and c.x0 < s1]
+        else:
+            active = [c for c in comps if c.x0 <= mid <= c.x1]
+        parts.append((a, active))
+
+    def h_of(c, u):  # height of one bump, zero outside it
+        inside = (u >= 0) & (u <= c.shape.length)
+        return np.where(inside, c.shape.h(np.clip(u, 0, c.shape.length)), 0.0)
+
+    def f(tt):
+        tt = np.atleast_1d(np.asarray(tt, float))
+        r = np.zeros((tt.size, len(parts)))
+        rd = np.zeros_like(r)
+        for j, (a, active) in enumerate(parts):
+            s = speed * tt - a
+            for c in active:
+                if lp:
+                    r[:, j] += (c.integral(s + lp / 2) - c.integral(s - lp / 2)) / lp
+                    rd[:, j] += speed * (h_of(c, s + lp / 2 - c.x0)
+                                         - h_of(c, s - lp / 2 - c.x0)) / lp
+                else:
+                    u = np.clip(s - c.x0, 0, c.shape.length)
+                    r[:, j] += c.shape.h(u)
+                    rd[:, j] += speed * c.shape.dh(u)
+        return r, rd
+
+    return f
+
+
+def simulate_unilateral(model, kind: str, speed: float = SPEED, t_end: float = 10.0,
+                        dt: float = 1e-3, patch_length: float | None = None,
+                        align: bool = False, rtol: float = 1e-6, atol: float = 1e-8,
+                        profiles: dict | None = None):
+    """The linear model with tyres that can only push: total tyre force max(F, 0).
+
+    ``F_i = F_0i + K_iu (q_i − Z_i) + C_iu (q̇_i − Ż_i)`` (static load F_0i from the linear
+    model's equilibrium).  While F_i < 0 the wheel is airborne and the missing −F_i is added
+    back on the wheel equation, so spring AND damper of that tyre carry nothing.  Integrated
+    with ``solve_ivp`` (DOP853) restarted at every kink of the road; at an ideal step the
+    tyre-damper impulse C_iu Δq / m_i is applied only if the tyre is in contact after it.
+
+    Returns a DataFrame like :func:`bumplib.simulate` (q, q_dot, q_ddot, the road inputs and
+    the dynamic ``tyre_force_*`` outputs, i.e. total − static, so the two are comparable).
+    ``profiles`` ({"left": Profile, "right": Profile}) replaces the Sec. 2.2 roads of
+    ``kind`` (which is then ignored).  Cheap: a 16-state ODE; a few seconds for 10 s.
+    """
+    from scipy.integrate import solve_ivp
+
+    n, m = len(model.coordinates), len(model.inputs)
+    Minv = np.linalg.inv(model.M)
+    E = Minv @ model.B_rdot
+    rows = [model.outputs[model.tyre_forces[name]] for name in model.inputs]
+    Rq = np.array([o.rows["q"] for o in rows])
+    Rqd = np.array([o.rows["q_dot"] for o in rows])
+    Rr = np.array([o.rows["r"] for o in rows])
+    Rrd = np.array([o.rows["r_dot"] for o in rows])
+    F0 = np.array([o.static for o in rows])
+    wheel = np.zeros((n, m))
+    for j in range(m):
+        wheel[int(np.argmax(np.abs(Rq[j]))), j] = 1.0   # the tyre acts on its wheel only
+    tracks, bounds, steps = _track_functions(model, kind, speed, patch_length, align, profiles)
+
+    def tyre_total(x, r, rd):
+        q, qd = x[..., :n], x[..., n:]
+        return F0 + q @ Rq.T + qd @ Rqd.T + r @ Rr.T + rd @ Rrd.T
+
+    def accel(x, r, rd):
+        F = tyre_total(x, r, rd)
+        extra = np.maximum(-F, 0.0) @ wheel.T
+        q, qd = x[..., :n], x[..., n:]
+        return (r @ model.B_r.T + rd @ model.B_rdot.T - qd @ model.C.T - q @ model.K.T
+                + extra) @ Minv.T
+
+    tk = np.arange(int(round(t_end / dt)) + 1) * dt
+    edges = np.unique(np.concatenate([[0.0], bounds[(bounds > 0) & (bounds < t_end)],
+                                      steps[(steps > 0) & (steps < t_end)], [t_end]]))
+    X = np.empty((tk.size, 2 * n))
+    R = np.zeros((tk.size, m))
+    RD = np.zeros((tk.size, m))
+    x = np.zeros(2 * n)
+    X[0] = x
+    prev = None
+    for a, b in zip(edges[:-1], edges[1:]):
+        road = _segment_road(tracks, speed, patch_length, a, b)
+        if prev is not None and np.any(np.isclose(steps, a, rtol=0, atol=1e-9)):
+            r_minus, r_plus = prev(a)[0][0], road(a)[0][0]
+            spring = F0 + x[:n] @ Rq.T + r_plus @ Rr.T
+            dr = np.where(spring > 0, r_plus - r_minus, 0.0)
+            x = x.copy()
+            x[n:] += E @ dr
+
+        def rhs(tt, xx, road=road):
+            r, rd = road(tt)
+            return np.concatenate([xx[n:], accel(xx, r[0], rd[0])])
+
+        mask = (tk > a + 1e-12) & (tk <= b + 1e-12)
+        sol = solve_ivp(rhs, (a, b), x, method="DOP853", rtol=rtol, atol=atol,
+                        t_eval=np.clip(tk[mask], a, b) if mask.any() else None)
+        if not sol.success:
+            raise RuntimeError(f"solve_ivp failed on [{a}, {b}] s: {sol.message}")
+        if mask.any():
+            idx = np.flatnonzero(mask)
+            X[idx] = sol.y.T[-mask.sum():]
+            R[idx], RD[idx] = road(tk[idx])
+        x = sol.y[:, -1].copy()
+        prev = road
+    r, rd = R, RD
+    qdd = accel(X, r, rd)
+    F = np.maximum(tyre_total(X, r, rd), 0.0)
+    cols = {}
+    for i, c in enumerate(model.coordinates):
+        cols[c], cols[c + "_dot"], cols[c + "_ddot"] = X[:, i], X[:, n + i], qdd[:, i]
+    for j, name in enumerate(model.inputs):
+        cols[name] = r[:, j]
+        cols[model.tyre_forces[name]] = F[:, j] - F0[j]
+    return pd.DataFrame(cols, index=pd.Index(tk, name="t"))
+
+
+def max_wheel_acceleration(results) -> float:
+    """Largest |Z_i''| (m/s²) of the four wheels over a simulation (divide by g for 'g')."""
+    return float(results[[f"Z_{w}_ddot" for w in WHEELS]].abs().max().max())
+
+
+# --------------------------------------------------------------------------------------------
+# figures 5-22
+
+#: (first figure number, profile) for Sec. 3.2; each profile has six figures in this order
+FIGURES = {"trapezoid": 5, "semi-sine": 11, "rectangle": 17}
+
+PANELS = [  # (title, [(column, label)], unit)
+    ("Vertical displacements Z, Z_a", [("Z", "Z"), ("Z_a", "Z_a")], "m"),
+    ("Roll and pitch angular vibrations", [("phi", "φ (roll)"), ("theta", "θ (pitch)")], "rad"),
+    ("Vertical acceleration Z''", [("Z_ddot", "Z''")], "m/s²"),
+    ("Vertical acceleration Z_a''", [("Z_a_ddot", "Z_a''")], "m/s²"),
+    ("Pitch angular acceleration", [("theta_ddot", "θ''")], "rad/s²"),
+    ("Roll angular acceleration", [("phi_ddot", "φ''")], "rad/s²"),
+]
+
+
+def plot_figures(results: dict, kind: str, xlim=(0, 10)):
+    """The six figures of one profile (Figs 5-10, 11-16 or 17-22) as a 3 x 2 grid.
+
+    ``results`` maps a label ("ideal", "enveloped", "unilateral" …) to a simulation
+    DataFrame; the first is drawn solid, the others dashed.
+    """
+    from ..plotting import subplots
+
+    first = FIGURES[kind]
+    fig, axes = subplots(3, 2, figsize=(11, 7.5), sharex=True)
+    styles = ["-", "--", ":", "-."]
+    for k, (ax, (title, cols, unit)) in enumerate(zip(axes.flat, PANELS)):
+        for i, (label, res) in enumerate(results.items()):
+            for c, clabel in cols:
+                name = clabel if len(results) == 1 else f"{clabel} {label}"
+                ax.plot(res.index, res[c], styles[i % 4], lw=0.9, label=name)
+        ax.set_title(f"Fig. {first + k}  {title} ({kind})", fontsize=9)
+        ax.set_ylabel(unit)
+        ax.legend(fontsize=7, loc="upper right")
+        ax.set_xlim(*xlim)
+    for ax in axes[-1]:
+        ax.set_xlabel("t [s]")
+    fig.tight_layout()
+    return fig, axes
+
+
+def peak_table(results: dict) -> pd.DataFrame:
+    """Max and min of every plotted quantity per profile: rows "quantity [unit]", columns
+    (kind, stat)."""
+    cols = [c for _, cs, _ in PANELS for c, _ in cs]
+    units = {c: unit for _, cs, unit in PANELS for c, _ in cs}
+    out = {}
+    for kind, res in results.items():
+        out[(kind, "max")] = res[cols].max()
+        out[(kind, "min")] = res[cols].min()
+    return pd.DataFrame(out).rename(index=lambda c: f"{c} [{units[c]}]")
+
+
+# --------------------------------------------------------------------------------------------
+# helpers for the qualitative claims of Sec. 3.2
+
+def smear_steps(knots: pd.DataFrame, width: float) -> pd.DataFrame:
+    """Replace every step (repeated time) of road knots by a ramp of ``width`` seconds.
+
+    A Simulink ``Derivative`` block fed with a stepped signal outputs Δr / h for one solver
+    step h: the damper then sees a pulse of height C Δr / h instead of an impulse, with the
+    same area.  A ramp of width h reproduces that (the spring sees a ramp instead of a step,
+    a difference of order h).  ``width`` must be smaller than the gaps between knots.
+    """
+    t = knots.index.to_numpy(float).copy()
+    dup = np.flatnonzero(np.diff(t) == 0) + 1
+    gaps = np.diff(np.unique(t))
+    if width <= 0 or (gaps.size and width > gaps.min() * (1 + 1e-9)):
+        raise ValueError(f"width must be in (0, {gaps.min() if gaps.size else np.inf:g}] s "
+                         f"(the smallest gap between knots), got {width}")
+    t[dup] += width
+    out = knots.set_axis(pd.Index(t, name=knots.index.name)).sort_index(kind="stable")
+    # a ramp ending on the next knot: keep one row (the values are equal there)
+    tt = out.index.to_numpy(float)
+    same = np.r_[np.isclose(tt[1:], tt[:-1], rtol=0, atol=1e-12), False]
+    out = out[~same]
+    return out.set_axis(pd.Index(np.round(out.index.to_numpy(float), 12),
+                                 name=knots.index.name))
+
+
+def burst_count(series: pd.Series, window: float = 0.3, prominence: float = 0.25) -> int:
+    """Number of vibration 'ranges': peaks of the running RMS (``window`` s) of a signal
+    whose prominence is at least ``prominence`` times the largest RMS value."""
+    from scipy.signal import find_peaks
+
+    dt = float(series.index[1] - series.index[0])
+    n = max(int(round(window / dt)), 1)
+    env = np.sqrt((series**2).rolling(n, center=True, min_periods=1).mean().to_numpy())
+    peaks, _ = find_peaks(env, prominence=prominence * env.max())
+    return len(peaks)
+
+
+def one_track_runs(model, kind: str, t_end: float = 10.0, dt: float = 1e-3) -> dict:
+    """Linear responses to the left bumps only and to the right bumps only (they add up
+    to the full response): ``{"left": DataFrame, "right": DataFrame}``."""
+    prof = road_profiles(kind)
+    out = {}
+    for side in ("left", "right"):
+        kn = roads.wheel_inputs(model, speed=SPEED, t_end=t_end, dt=dt, **{side: prof[side]})
+        out[side] = simulate(model, kn, t_end=t_end, dt=dt, check_tyres=False)
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# Sec. 4: single bumps and the phone on the rear seat
+
+#: Sec. 4 test bumps (both wheel tracks), crossed at 30 km/h.  The paper gives width and
+#: height only; the trapezoid's 0.05 m ramps / 0.10 m plateau split is an assumption.
+TEST_BUMPS = {"trapezoid": {"height": 0.15, "length": 0.20, "ramp": 0.05, "plateau": 0.10},
+              "semi-sine": {"height": 0.10, "length": 0.30}}
+
+#: phone position on the rear seat relative to G (m): x forward, y LEFT, h up.  Assumed: the
+#: paper says only "at the rear seat position"; 0.85 m behind the driver's seat (r_x = 0.65 m
+#: ahead of G), on the right-hand cushion, 0.25 m above G; the phone is taken as fixed to
+#: the body (no cushion dynamics).
+PHONE = {"x": -0.20, "y": -0.35, "h": 0.25}
+
+
+def test_bump(kind: str, x0: float = 0.0):
+    """One Sec. 4 bump as a profile starting at x0 (m); same on both tracks."""
+    b = TEST_BUMPS.get(kind)
+    if b is None:
+        raise ValueError(f"Sec. 4 tested {sorted(TEST_BUMPS)}, not {kind!r}")
+    if kind == "trapezoid":
+        return roads.trapezoid(b["height"], b["ramp"], b["plateau"], x0=x0)
+    return roads.half_sine(b["height"], b["length"], x0=x0)
+
+
+def body_point_acceleration(results: pd.DataFrame, x: float, y: float, h: float,
+                            g: float = STANDARD_GRAVITY) -> pd.DataFrame:
+    """What an accelerometer fixed to the body at (x fwd, y left, h up from G) reads, in the
+    vehicle frame (ISO 8855, x forward, y left, z up), with the static 1 g removed.
+
+    Small angles, θ nose down and φ right side up (Eq. (4))::
+
+        a_x = h θ'' − g θ        (pitch moves the point forward; the tilted x axis sees g θ)
+        a_y = h φ'' − g φ        (roll moves it to the left; the tilted y axis sees g φ)
+        a_z = Z'' − x θ'' − y φ''
+
+    Returns a DataFrame ``ax, ay, az`` (m/s²) on the index of ``results``.
+    """
+    th, ph = results["theta"], results["phi"]
+    thdd, phdd = results["theta_ddot"], results["phi_ddot"]
+    return pd.DataFrame({"ax": h * thdd - g * th, "ay": h * phdd - g * ph,
+                         "az": results["Z_ddot"] - x * thdd - y * phdd})
+
+
+def test_drive(model, kind: str, t_bump: float = 10.0, t_end: float = 20.0,
+               dt: float = 1e-3, patch_length: float | None = 0.2,
+               phone: dict | None = None, unilateral: bool = False) -> pd.DataFrame:
+    """Sec. 4 run: 30 km/h over one test bump on both tracks, front axle at the bump at
+    ``t_bump``; the simulation plus the phone's ``ax, ay, az`` (vehicle frame, no gravity).
+    ``unilateral=True`` uses :func:`simulate_unilateral` (tyres cannot pull)."""
+    prof = test_bump(kind, x0=SPEED * t_bump)
+    kn = roads.wheel_inputs(model, left=prof, right=prof, speed=SPEED, t_end=t_end, dt=dt,
+                            patch_length=patch_length)
+    if unilateral:
+        res = simulate_unilateral(model, kind, t_end=t_end, dt=dt, patch_length=patch_length,
+                                  profiles={"left": prof, "right": prof})
+    else:
+        res = simulate(model, kn, t_end=t_end, dt=dt, check_tyres=False)
+    ph = dict(PHONE, **(phone or {}))
+    return res.join(body_point_acceleration(res, ph["x"], ph["y"], ph["h"]))
+
+
+__all__ = ["BUMP_LENGTH", "BUMP_PERIOD", "FIGURES", "FIRST_BUMP_TIME", "HEIGHTS", "KINDS",
+           "N_BUMPS", "PANELS", "PHONE", "SPEED", "TEST_BUMPS", "TRAPEZOID_PLATEAU_TIME",
+           "TRAPEZOID_RAMP_TIME", "TRAPEZOID_STEP", "body_point_acceleration", "bump",
+           "bump_positions", "burst_count", "check_road_rows", "max_wheel_acceleration",
+           "one_track_runs", "parameter_table", "peak_table", "plot_figures", "printed_road_rows",
+           "road_inputs", "road_profiles", "simulate_unilateral", "smear_steps", "test_bump",
+           "test_drive"]
