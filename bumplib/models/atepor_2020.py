@@ -6,32 +6,10 @@ Three Types of Humps/Bumps used in Ghana", American Journal of Engineering Resea
 (7)-(18) hump geometry, (19)-(24) multiple-scales steady state; Tab. 1 parameters, Tab. 2
 humps.
 
-::
-
-        ┌───────────┐   x1 (body, up)
-        │    m1     │
-        └──┬─────┬──┘
-      k1(·)³     c1        suspension: cubic spring k1 (x1 - x2)³, linear damper c1
-        ┌──┴─────┴──┐   x2 (wheel, up)
-        │    m2     │
-        └──┬─────┬──┘
-          k2     c2        tyre: linear spring and damper
-    ───────┴─────┴────── y(t) road (hump) under the tyre, up
-
-Coordinates x1, x2 (m, up, from static equilibrium); input y (m, up).
-Parameters m1, m2 (kg), k1 (N/m³), c1, c2 (N s/m), k2 (N/m): ``data/params/atepor_2020.toml``.
-
-The corrected equations (derived here from T, V, D) are
-
-    m1 ẍ1 + c1 (ẋ1 − ẋ2) + k1 (x1 − x2)³ = 0
-    m2 ẍ2 − c1 (ẋ1 − ẋ2) − k1 (x1 − x2)³ + k2 (x2 − y) + c2 (ẋ2 − ẏ) = 0
-
-The printed Eq. (1) has the damper with the wrong sign and Eq. (2) drives the wheel by
-"F0 x2" (a parametric term) instead of the base excitation k2 y + c2 ẏ (``printed_equations``).
-
-``system(preload=True)`` is our extension (not in the paper): the cubic spring is cubic about
-its free length and carries the body weight, so about the loaded position its force is
-k1[(δ − Δ)³ − δ³] with Δ = x1 − x2 and δ = (m1 g / k1)^(1/3) its static compression.
+This module is the declaration only: :func:`system` (its docstring carries the diagram,
+coordinates, parameters and equations), :func:`build`, :func:`printed_equations`.  The
+reproduction is in :mod:`bumplib.papers.atepor_2020` and
+:mod:`bumplib.papers.atepor_2020_mms`.
 """
 from __future__ import annotations
 
@@ -48,17 +26,43 @@ PAPER = paper("atepor_2020")
 COORDINATES = ("x1", "x2")
 INPUTS = ("y",)
 #: parameter symbols (Tab. 1) by kind
-PARAMETER_KINDS = {"m_1 m_2": "mass", "k_1 k_2": "stiffness", "c_1 c_2": "damping"}
+PARAMETERS = {"m_1 m_2": "mass", "k_1 k_2": "stiffness", "c_1 c_2": "damping"}
 
 
 @lru_cache(maxsize=None)
 def system(preload: bool = False) -> LagrangianSystem:
     """T, V, D of the cubic quarter car (Atepor 2020 Fig. 1, Eqs. (1)-(2) corrected).
 
+    ::
+
+            ┌───────────┐   x1 (body, up)
+            │    m1     │
+            └──┬─────┬──┘
+          k1(·)³     c1        suspension: cubic spring k1 (x1 - x2)³, linear damper c1
+            ┌──┴─────┴──┐   x2 (wheel, up)
+            │    m2     │
+            └──┬─────┬──┘
+              k2     c2        tyre: linear spring and damper
+        ───────┴─────┴────── y(t) road (hump) under the tyre, up
+
+    Coordinates x1, x2 (m, up, from static equilibrium); input y (m, up).
+    Parameters m1, m2 (kg), k1 (N/m³), c1, c2 (N s/m), k2 (N/m): ``data/params/atepor_2020.toml``.
+
+    The corrected equations (derived here from T, V, D) are
+
+        m1 ẍ1 + c1 (ẋ1 − ẋ2) + k1 (x1 − x2)³ = 0
+        m2 ẍ2 − c1 (ẋ1 − ẋ2) − k1 (x1 − x2)³ + k2 (x2 − y) + c2 (ẋ2 − ẏ) = 0
+
+    The printed Eq. (1) has the damper with the wrong sign and Eq. (2) drives the wheel by
+    "F0 x2" (a parametric term) instead of the base excitation k2 y + c2 ẏ (``printed_equations``).
+
+    ``system(preload=True)`` is our extension (not in the paper): the cubic spring is cubic about
+    its free length and carries the body weight, so about the loaded position its force is
+    k1[(δ − Δ)³ − δ³] with Δ = x1 − x2 and δ = (m1 g / k1)^(1/3) its static compression:
     ``preload=True`` adds the static compression ``delta_s`` (m) of the cubic spring so it
     carries the body weight (our extension; the paper's model is ``preload=False``).
     """
-    (m_1, m_2, k_1, k_2, c_1, c_2), kinds = symbols_with_kinds(PARAMETER_KINDS)
+    (m_1, m_2, k_1, k_2, c_1, c_2), kinds = symbols_with_kinds(PARAMETERS)
     x1, x2, y = dynamicsymbols("x1 x2 y")
     x1d, x2d, yd = (f.diff(t) for f in (x1, x2, y))
     T = (m_1 * x1d**2 + m_2 * x2d**2) / 2
@@ -118,5 +122,5 @@ def printed_equations() -> dict:
     return {"Eq. (1)": (x1, eq1), "Eq. (2)": (x2, eq2)}
 
 
-__all__ = ["COORDINATES", "INPUTS", "PAPER", "PARAMETER_KINDS", "build", "printed_equations",
+__all__ = ["COORDINATES", "INPUTS", "PAPER", "PARAMETERS", "build", "printed_equations",
            "static_compression", "system"]

@@ -1,39 +1,8 @@
 """Eight-degree-of-freedom full car with a passenger seat (COMSOL ride-comfort paper, seed 001).
 
-::
-
-                    left (+y)                       Φ roll about x (left side up = +)
-          Z_u4 ●──────────────────────● Z_u2        θ pitch about y (nose up = +)
-               │          ▓ seat m5 ──┼─ (e, f)     Z heave of the body CG (up = +)
-       rear  ──┼──── b ────+──── a ───┼──  front   (+x forward)
-               │         CG (M, Ixx, Iyy)
-          Z_u3 ●──────────────────────● Z_u1
-                    right (−y)
-        c = CG to right wheels,  d = CG to left wheels (half tracks, m)
-
-    side view of one corner i            seat (front left, with passenger)
-        body point  z_i = Z + x_i θ + y_i Φ       z_5 = Z + e θ + f Φ
-             K_si ╱  ╟ C_si                        K_s5 ╱ ╟ C_s5
-             wheel Z_ui (m_i)                       seat Z_u5 (m_5)
-             K_ti ╱                                 (no tyre damping in the paper)
-        ═════ road Z_di ═════
-
-    corner   1 = front right  2 = front left  3 = rear right  4 = rear left
-    x_i      a               a               −b              −b
-    y_i      −c              +d              −c              +d
-
-Coordinates (from static equilibrium, m and rad): ``Z, theta, Phi, Z_u1 … Z_u4, Z_u5``
-(the order of the printed Eqs (1)–(8)); inputs ``Z_d1 … Z_d4`` (road height under tyre i).
-
-Source: "The Effect of Road Profile on the Performance of a Full Car Suspension Model Ride
-Comfort" (seed 001, ``shared/seeds/001_34ed1d6a28b43e12.txt``), Sec. I-B, Eqs (1)–(8), and
-Figs 1–4 (the figures and Table 1 are missing from the extraction).  The sign conventions
-above are the ones Eq. (1) implies (front body point Z + aθ, right wheels −cΦ, seat Z + eθ +
-fΦ).  The paper's model is linear with no tyre damping; so is this one.
-
-Parameters (``data/params/comsol_full_car.toml``): M, I_yy, I_xx (body), m_1 … m_5 (wheels,
-seat + passenger), K_s1 … K_s5, C_s1 … C_s5 (suspensions, seat), K_t1 … K_t4 (tyres),
-a, b, c, d, e, f (geometry), e_r (rear-seat position, for the rear seat floor outputs).
+This module is the declaration only: :func:`system` (its docstring carries the diagram,
+coordinates, parameters and equations), :func:`build`, :func:`printed_equations`.  The
+reproduction is in :mod:`bumplib.papers.comsol_full_car`.
 """
 from __future__ import annotations
 
@@ -51,9 +20,9 @@ PAPER = paper("comsol_full_car")
 COORDINATES = ("Z", "theta", "Phi", "Z_u1", "Z_u2", "Z_u3", "Z_u4", "Z_u5")
 INPUTS = ("Z_d1", "Z_d2", "Z_d3", "Z_d4")
 #: parameter symbols (names as printed, ``M`` is the body mass) by kind
-PARAMETER_KINDS = {"M m_1 m_2 m_3 m_4 m_5": "mass", "I_yy I_xx": "inertia",
-                   "K_s1 K_s2 K_s3 K_s4 K_s5 K_t1 K_t2 K_t3 K_t4": "stiffness",
-                   "C_s1 C_s2 C_s3 C_s4 C_s5": "damping", "a b c d e f e_r": "length"}
+PARAMETERS = {"M m_1 m_2 m_3 m_4 m_5": "mass", "I_yy I_xx": "inertia",
+              "K_s1 K_s2 K_s3 K_s4 K_s5 K_t1 K_t2 K_t3 K_t4": "stiffness",
+              "C_s1 C_s2 C_s3 C_s4 C_s5": "damping", "a b c d e f e_r": "length"}
 
 #: road parameters stored in the same TOML [values] (not model parameters): bump height and
 #: length of the single rectangular and sinusoidal bumps, and the continuous-bump pitch as a
@@ -71,13 +40,49 @@ def _corner_geometry(p):
 def system() -> LagrangianSystem:
     """T, V, D of the 8-DoF full car with seat; equations derived by :mod:`bumplib.lagrange`.
 
+    ::
+
+                        left (+y)                       Φ roll about x (left side up = +)
+              Z_u4 ●──────────────────────● Z_u2        θ pitch about y (nose up = +)
+                   │          ▓ seat m5 ──┼─ (e, f)     Z heave of the body CG (up = +)
+           rear  ──┼──── b ────+──── a ───┼──  front   (+x forward)
+                   │         CG (M, Ixx, Iyy)
+              Z_u3 ●──────────────────────● Z_u1
+                        right (−y)
+            c = CG to right wheels,  d = CG to left wheels (half tracks, m)
+
+        side view of one corner i            seat (front left, with passenger)
+            body point  z_i = Z + x_i θ + y_i Φ       z_5 = Z + e θ + f Φ
+                 K_si ╱  ╟ C_si                        K_s5 ╱ ╟ C_s5
+                 wheel Z_ui (m_i)                       seat Z_u5 (m_5)
+                 K_ti ╱                                 (no tyre damping in the paper)
+            ═════ road Z_di ═════
+
+        corner   1 = front right  2 = front left  3 = rear right  4 = rear left
+        x_i      a               a               −b              −b
+        y_i      −c              +d              −c              +d
+
+    Coordinates (from static equilibrium, m and rad): ``Z, theta, Phi, Z_u1 … Z_u4, Z_u5``
+    (the order of the printed Eqs (1)–(8)); inputs ``Z_d1 … Z_d4`` (road height under tyre i).
+
+    Source: "The Effect of Road Profile on the Performance of a Full Car Suspension Model Ride
+    Comfort" (seed 001, ``shared/seeds/001_34ed1d6a28b43e12.txt``), Sec. I-B, Eqs (1)–(8), and
+    Figs 1–4 (the figures and Table 1 are missing from the extraction).  The sign conventions
+    above are the ones Eq. (1) implies (front body point Z + aθ, right wheels −cΦ, seat Z + eθ +
+    fΦ).  The paper's model is linear with no tyre damping; so is this one.
+
+    Parameters (``data/params/comsol_full_car.toml``): M, I_yy, I_xx (body), m_1 … m_5 (wheels,
+    seat + passenger), K_s1 … K_s5, C_s1 … C_s5 (suspensions, seat), K_t1 … K_t4 (tyres),
+    a, b, c, d, e, f (geometry), e_r (rear-seat position, for the rear seat floor outputs).
+
+
     Outputs: tyre forces ``F_t1 … F_t4`` (dynamic, compression +), front-left suspension
     spring and damper forces ``F_s2, F_c2`` and seat spring and damper forces ``F_s5, F_c5``
     (force on the body from the element, compression +: wheel/seat moving up relative to the
     body gives a positive force), and the seat-floor points of the four seats
     ``floor_FL, floor_FR, floor_RL, floor_RR`` with their accelerations ``*_acc``.
     """
-    syms, kinds = symbols_with_kinds(PARAMETER_KINDS)
+    syms, kinds = symbols_with_kinds(PARAMETERS)
     p = {s.name: s for s in syms}
     Z, th, Ph, *zu = dynamicsymbols(" ".join(COORDINATES))
     zd = dynamicsymbols(" ".join(INPUTS))
@@ -205,5 +210,5 @@ def printed_equations():
     return eqs
 
 
-__all__ = ["COORDINATES", "INPUTS", "PAPER", "PARAMETER_KINDS", "ROAD_KEYS", "build",
-           "model_params", "printed_equations", "system"]
+__all__ = ["COORDINATES", "INPUTS", "PAPER", "PARAMETERS", "ROAD_KEYS", "build", "model_params",
+           "printed_equations", "system"]

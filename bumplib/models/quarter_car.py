@@ -1,18 +1,7 @@
 """Two-degree-of-freedom quarter car: the primer's model (notebook 00).
 
-::
-
-        ┌───────────┐  z_s   sprung mass m_s (a quarter of the body)
-        └──┬─────┬──┘  ▲
-       k_s ╱     ╟ c_s │     suspension spring and damper
-        ┌──┴─────┴──┐  z_u   unsprung mass m_u (wheel, hub, brake, half the axle)
-        └──┬─────┬──┘  ▲
-       k_t ╱     ╟ c_t │     tyre: vertical stiffness and (small) damping
-     ══════╧═════╧══════ r(t)  road height under the contact point
-
-Coordinates z_s, z_u (m, up, from static equilibrium); input r (m, up).
-Textbook model (e.g. Gillespie, *Fundamentals of Vehicle Dynamics*, 1992, ch. 5; Wong,
-*Theory of Ground Vehicles*, ch. 7).  Parameters: ``data/params/quarter_car.toml``.
+This module is the declaration only: :func:`system` (its docstring carries the diagram,
+coordinates, parameters and equations), :func:`build`.
 """
 from __future__ import annotations
 
@@ -30,7 +19,23 @@ INPUTS = ("r",)
 
 @lru_cache(maxsize=None)
 def system() -> LagrangianSystem:
-    """T, V, D of the quarter car; equations derived by :mod:`bumplib.lagrange`."""
+    """T, V, D of the quarter car; equations derived by :mod:`bumplib.lagrange`.
+
+    ::
+
+            ┌───────────┐  z_s   sprung mass m_s (a quarter of the body)
+            └──┬─────┬──┘  ▲
+           k_s ╱     ╟ c_s │     suspension spring and damper
+            ┌──┴─────┴──┐  z_u   unsprung mass m_u (wheel, hub, brake, half the axle)
+            └──┬─────┬──┘  ▲
+           k_t ╱     ╟ c_t │     tyre: vertical stiffness and (small) damping
+         ══════╧═════╧══════ r(t)  road height under the contact point
+
+    Coordinates z_s, z_u (m, up, from static equilibrium); input r (m, up).
+    Textbook model (e.g. Gillespie, *Fundamentals of Vehicle Dynamics*, 1992, ch. 5; Wong,
+    *Theory of Ground Vehicles*, ch. 7).  Parameters: ``data/params/quarter_car.toml``.
+
+    """
     (m_s, m_u, k_s, k_t, c_s, c_t), kinds = symbols_with_kinds(
         {"m_s m_u": "mass", "k_s k_t": "stiffness", "c_s c_t": "damping"})
     z_s, z_u, r = dynamicsymbols("z_s z_u r")

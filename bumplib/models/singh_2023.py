@@ -5,35 +5,10 @@ Vibration and Its Performance", International Journal of Intelligent Systems and
 in Engineering (IJISAE), 2023 (submitted 01/11/2022, accepted 03/02/2023).  Model: Figs 1-2,
 Eqs (1)-(15); parameters: Table-1; results: Figs 3-8 and Tables 2-7 (Sec. 5).
 
-::
-
-        plan view (x forward, y left)                    side view
-                                                  front            rear
-   FL (x21) ●───── a ─────●───── b ───── ● RL (x12)     ●──── a ──── G ── b ──●  body m_s, I_p (θ)
-            │             G (z, θ, φ)     │          k_f ╱ ╟ c_f            k_r ╱ ╟ c_r
-          tw_f/2                        tw_r/2        ┌──┴─┴──┐            ┌──┴─┴──┐
-            │                              │           │ m_uf  │ z_fl       │ m_ur  │ z_rl
-   FR (x22) ●─────────────────────────────● RR (x11)  └──┬────┘            └──┬────┘
-                                                      k_t ╱  (c_t)          k_t ╱
-     body roll φ (I_r) about x                      ═════╧═══ r_fl      ═══════╧═══ r_rl
-
-Coordinates (all from static equilibrium, ISO 8855 axes x forward, y left, z up):
-z (m, body bounce at the centre of gravity G), θ (rad, pitch, positive NOSE DOWN), φ (rad,
-roll, positive LEFT side up), z_fl, z_fr, z_rl, z_rr (m, up, wheel hops).  Inputs r_fl, r_fr,
-r_rl, r_rr (m, road height under each tyre).  Body corner heights above the suspensions::
-
-    z_c,fl = z − a θ + (tw_f/2) φ      z_c,fr = z − a θ − (tw_f/2) φ
-    z_c,rl = z + b θ + (tw_r/2) φ      z_c,rr = z + b θ − (tw_r/2) φ
-
-Forces: suspension k_f, c_f (front corners) and k_r, c_r (rear corners) between corner and
-wheel; tyre k_t (and c_t) between wheel and road.  All linear, so T, V, D below give the Newton
-equations the paper meant to write in (13)-(15) (and (1)-(12) for the wheels).
-
-Mapping to the paper's symbols (Sec. 3.1-3.2): wheels x21 = FL, x22 = FR (mass m_2/2 = m_uf,
-k1 = k3 = k_f, c1 = c3 = c_f), x12 = RL, x11 = RR (mass m_1/2 = m_ur, k2 = k4 = k_r,
-c2 = c4 = c_r); body corners z1 = FL, z2 = RL, z3 = FR, z4 = RR; m = m_s, I = I_p or I_r.
-The paper prints no tyre stiffness, track width, bump shape or bump length: see
-``data/params/singh_2023.toml`` [assumptions] and the notebook.
+This module is the declaration only: :func:`system` (its docstring carries the diagram,
+coordinates, parameters and equations), :func:`build`, :func:`printed_equations`.  The
+reproduction is in :mod:`bumplib.papers.singh_2023` and
+:mod:`bumplib.papers.singh_2023_claims`.
 """
 from __future__ import annotations
 
@@ -52,8 +27,8 @@ WHEELS = ("fl", "fr", "rl", "rr")
 COORDINATES = ("z", "theta", "phi", "z_fl", "z_fr", "z_rl", "z_rr")
 INPUTS = tuple(f"r_{w}" for w in WHEELS)
 #: parameter symbols (Table-1, plus the tyre and track widths the paper does not print)
-PARAMETER_KINDS = {"m_s m_uf m_ur": "mass", "I_p I_r": "inertia", "k_f k_r k_t": "stiffness",
-                   "c_f c_r c_t": "damping", "a b tw_f tw_r": "length"}
+PARAMETERS = {"m_s m_uf m_ur": "mass", "I_p I_r": "inertia", "k_f k_r k_t": "stiffness",
+              "c_f c_r c_t": "damping", "a b tw_f tw_r": "length"}
 
 
 def corner_heights(z, theta, phi) -> dict:
@@ -71,8 +46,40 @@ def _axle(w):
 
 @lru_cache(maxsize=None)
 def system() -> LagrangianSystem:
-    """T, V, D of the 7-DoF full car (Fig. 2); the equations are derived, not typed in."""
-    syms, kinds = symbols_with_kinds(PARAMETER_KINDS)
+    """T, V, D of the 7-DoF full car (Fig. 2); the equations are derived, not typed in.
+
+    ::
+
+          plan view (x forward, y left)                    side view
+                                                    front            rear
+     FL (x21) ●───── a ─────●───── b ───── ● RL (x12)     ●──── a ──── G ── b ──●  body m_s, I_p (θ)
+              │             G (z, θ, φ)     │          k_f ╱ ╟ c_f            k_r ╱ ╟ c_r
+            tw_f/2                        tw_r/2        ┌──┴─┴──┐            ┌──┴─┴──┐
+              │                              │           │ m_uf  │ z_fl       │ m_ur  │ z_rl
+     FR (x22) ●─────────────────────────────● RR (x11)  └──┬────┘            └──┬────┘
+                                                        k_t ╱  (c_t)          k_t ╱
+       body roll φ (I_r) about x                      ═════╧═══ r_fl      ═══════╧═══ r_rl
+
+    Coordinates (all from static equilibrium, ISO 8855 axes x forward, y left, z up):
+    z (m, body bounce at the centre of gravity G), θ (rad, pitch, positive NOSE DOWN), φ (rad,
+    roll, positive LEFT side up), z_fl, z_fr, z_rl, z_rr (m, up, wheel hops).  Inputs r_fl, r_fr,
+    r_rl, r_rr (m, road height under each tyre).  Body corner heights above the suspensions::
+
+        z_c,fl = z − a θ + (tw_f/2) φ      z_c,fr = z − a θ − (tw_f/2) φ
+        z_c,rl = z + b θ + (tw_r/2) φ      z_c,rr = z + b θ − (tw_r/2) φ
+
+    Forces: suspension k_f, c_f (front corners) and k_r, c_r (rear corners) between corner and
+    wheel; tyre k_t (and c_t) between wheel and road.  All linear, so T, V, D below give the Newton
+    equations the paper meant to write in (13)-(15) (and (1)-(12) for the wheels).
+
+    Mapping to the paper's symbols (Sec. 3.1-3.2): wheels x21 = FL, x22 = FR (mass m_2/2 = m_uf,
+    k1 = k3 = k_f, c1 = c3 = c_f), x12 = RL, x11 = RR (mass m_1/2 = m_ur, k2 = k4 = k_r,
+    c2 = c4 = c_r); body corners z1 = FL, z2 = RL, z3 = FR, z4 = RR; m = m_s, I = I_p or I_r.
+    The paper prints no tyre stiffness, track width, bump shape or bump length: see
+    ``data/params/singh_2023.toml`` [assumptions] and the notebook.
+
+    """
+    syms, kinds = symbols_with_kinds(PARAMETERS)
     p = {s.name: s for s in syms}
     z, th, ph, *wh = dynamicsymbols(" ".join(COORDINATES))
     wheels = dict(zip(WHEELS, wh))
@@ -183,5 +190,5 @@ def printed_equations() -> dict:
     return eqs
 
 
-__all__ = ["COORDINATES", "INPUTS", "PAPER", "PARAMETER_KINDS", "WHEELS", "build",
-           "corner_heights", "printed_equations", "system"]
+__all__ = ["COORDINATES", "INPUTS", "PAPER", "PARAMETERS", "WHEELS", "build", "corner_heights",
+           "printed_equations", "system"]

@@ -7,44 +7,9 @@ Series Transport, unconfirmed).  Model Fig. 6, parameters Tab. 3, road Eqs (1)-(
 Lagrange Eq. (4), printed equations of motion Eqs (5)-(7).  The body heave and pitch
 equations are not printed; they are derived here from T, V, D.
 
-::
-
-     passenger (Muksian–Nash, 6 DoF)                     driver
-          m_7p  head  q7p                                  (lumped with seat)
-           │ k_7p, b_7p
-          m_6p  back  q6p ── k_56p, b_56p ── m_5p torso q5p
-           │                                   │ k_5p, b_5p
-           │                                 m_4p thorax q4p
-           │                                   │ k_4p, b_4p
-           │                                 m_3p diaphragm q3p
-           │                                   │ k_3p, b_3p
-           │ k_6p, b_6p                      m_2p abdomen q2p
-           │                                   │ k_2p, b_2p
-          m_1pf + m_1p  seat + pelvis  q1pf ───┘         m_1df + m_1d  q1df
-                     │ k_c, b_c                                │ k_c, b_c
-      ┌──────────────┴─────────────────────────────────────────┴──────────┐
-      │  rear     ◄── L_4 ──►          body m, J     ◄ L_3 ►   front      │  q1 (CG), φ
-      └───┬───────────────────── L_2 ────────── CG ──── L_1 ───────┬──────┘  (nose up +)
-     2k_1r ╱ ╟ 2b_1                                            2k_1f ╱ ╟ 2b_1
-        ┌──┴─┴──┐ 2 m_2   rear axle  q4                        ┌──┴─┴──┐ 2 m_1  front axle q3
-        └──┬─┬──┘                                              └──┬─┬──┘
-      2k_2 ╱ ╟ 2b_2                                          2k_2 ╱ ╟ 2b_2
-     ══════╧═╧══ q20(t) = q10(t − τ), τ = L/V_p  ════════════════╧═╧══ q10(t)
-
-Coordinates (m, rad; up positive, from static equilibrium): body heave q1 at the centre of
-gravity, pitch φ (positive nose up: a point a distance x ahead of the CG moves q1 + x φ),
-axles q3 (front) and q4 (rear), driver seat + driver q1df, passenger seat + pelvis q1pf
-(the pelvis y_B of Figs 9-14), passenger abdomen q2p, diaphragm q3p, thorax q4p, torso q5p,
-back q6p and head q7p (y_G of Figs 9-14).  Inputs: road under the front (q10) and rear
-(q20) tyres.
-
-The half car lumps both sides: the axle masses are 2 m_1, 2 m_2 and every suspension and
-tyre element appears twice (Eq. (7)).  Seats sit L_3 (driver) and L_4 (passenger) behind
-the CG (Eq. (6), ``q1 − L φ``); the front suspension acts at q1 + L_1 φ and the rear at
-q1 − L_2 φ (the print has + L_2 φ; see data/errata/skoda_half_car.csv).  The tyre damping
-b_2 of Tab. 3 is included (Eq. (7) omits it); pass ``b_2 = 0`` to drop it.
-
-Parameters: ``data/params/skoda_half_car.toml`` (Tab. 3, SI).
+This module is the declaration only: :func:`system` (its docstring carries the diagram,
+coordinates, parameters and equations), :func:`build`, :func:`printed_equations`.  The
+reproduction is in :mod:`bumplib.papers.skoda_half_car`.
 """
 from __future__ import annotations
 
@@ -66,7 +31,7 @@ PASSENGER_SEGMENTS = {"q1pf": "seat + pelvis (y_B)", "q2p": "abdomen", "q3p": "d
                       "q4p": "thorax", "q5p": "torso", "q6p": "back", "q7p": "head (y_G)"}
 
 #: parameter symbols (Tab. 3) by kind
-PARAMETER_KINDS = {
+PARAMETERS = {
     "m m_1 m_2 m_1df m_1d m_1pf m_1p m_2p m_3p m_4p m_5p m_6p m_7p": "mass",
     "J": "inertia",
     "k_2 k_1f k_1r k_c k_2p k_3p k_4p k_5p k_56p k_6p k_7p": "stiffness",
@@ -77,8 +42,49 @@ PARAMETER_KINDS = {
 
 @lru_cache(maxsize=None)
 def system() -> LagrangianSystem:
-    """T, V, D of the 12-DoF half car with passenger; all twelve equations derived."""
-    syms, kinds = symbols_with_kinds(PARAMETER_KINDS)
+    """T, V, D of the 12-DoF half car with passenger; all twelve equations derived.
+
+    ::
+
+         passenger (Muksian–Nash, 6 DoF)                     driver
+              m_7p  head  q7p                                  (lumped with seat)
+               │ k_7p, b_7p
+              m_6p  back  q6p ── k_56p, b_56p ── m_5p torso q5p
+               │                                   │ k_5p, b_5p
+               │                                 m_4p thorax q4p
+               │                                   │ k_4p, b_4p
+               │                                 m_3p diaphragm q3p
+               │                                   │ k_3p, b_3p
+               │ k_6p, b_6p                      m_2p abdomen q2p
+               │                                   │ k_2p, b_2p
+              m_1pf + m_1p  seat + pelvis  q1pf ───┘         m_1df + m_1d  q1df
+                         │ k_c, b_c                                │ k_c, b_c
+          ┌──────────────┴─────────────────────────────────────────┴──────────┐
+          │  rear     ◄── L_4 ──►          body m, J     ◄ L_3 ►   front      │  q1 (CG), φ
+          └───┬───────────────────── L_2 ────────── CG ──── L_1 ───────┬──────┘  (nose up +)
+         2k_1r ╱ ╟ 2b_1                                            2k_1f ╱ ╟ 2b_1
+            ┌──┴─┴──┐ 2 m_2   rear axle  q4                        ┌──┴─┴──┐ 2 m_1  front axle q3
+            └──┬─┬──┘                                              └──┬─┬──┘
+          2k_2 ╱ ╟ 2b_2                                          2k_2 ╱ ╟ 2b_2
+         ══════╧═╧══ q20(t) = q10(t − τ), τ = L/V_p  ════════════════╧═╧══ q10(t)
+
+    Coordinates (m, rad; up positive, from static equilibrium): body heave q1 at the centre of
+    gravity, pitch φ (positive nose up: a point a distance x ahead of the CG moves q1 + x φ),
+    axles q3 (front) and q4 (rear), driver seat + driver q1df, passenger seat + pelvis q1pf
+    (the pelvis y_B of Figs 9-14), passenger abdomen q2p, diaphragm q3p, thorax q4p, torso q5p,
+    back q6p and head q7p (y_G of Figs 9-14).  Inputs: road under the front (q10) and rear
+    (q20) tyres.
+
+    The half car lumps both sides: the axle masses are 2 m_1, 2 m_2 and every suspension and
+    tyre element appears twice (Eq. (7)).  Seats sit L_3 (driver) and L_4 (passenger) behind
+    the CG (Eq. (6), ``q1 − L φ``); the front suspension acts at q1 + L_1 φ and the rear at
+    q1 − L_2 φ (the print has + L_2 φ; see data/errata/skoda_half_car.csv).  The tyre damping
+    b_2 of Tab. 3 is included (Eq. (7) omits it); pass ``b_2 = 0`` to drop it.
+
+    Parameters: ``data/params/skoda_half_car.toml`` (Tab. 3, SI).
+
+    """
+    syms, kinds = symbols_with_kinds(PARAMETERS)
     p = {s.name: s for s in syms}
     q1, phi, q3, q4, q1df, q1pf, q2p, q3p, q4p, q5p, q6p, q7p = \
         dynamicsymbols(" ".join(COORDINATES))
@@ -208,5 +214,5 @@ def printed_equations() -> dict:
     return eq
 
 
-__all__ = ["COORDINATES", "INPUTS", "PAPER", "PARAMETER_KINDS", "PASSENGER_SEGMENTS", "build",
+__all__ = ["COORDINATES", "INPUTS", "PAPER", "PARAMETERS", "PASSENGER_SEGMENTS", "build",
            "printed_equations", "system"]

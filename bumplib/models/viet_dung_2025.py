@@ -4,41 +4,9 @@ B. Viet Dung, M. Macko, D. Ba Ngoc, "Investigation of Vehicle Vibrations During 
 Speed Bumps", Advances in Military Technology 20(2), 2025, pp. 601-619,
 DOI 10.3849/aimt.02031.  Model: Fig. 1, Eqs (1)-(6); roads: Eqs (7)-(12); Tab. 1.
 
-::
-
-                 front (x forward)                              rear
-        left  Z_S1L ●──────────────── a_1 ──── G ──── a_2 ──────────● Z_S2L
-                    │         r_x ┌──────┐                           │
-                    │   seat Z_c ─┤ m_a  │ Z_a   (r_x ahead, r_y left of G)
-                    │             └──┬───┘ K_a, C_a                  │
-        body M, J_y (pitch θ), J_x (roll φ), heave Z at the centre of gravity G
-                    │                                                │
-            K_1L, C_1L                                          K_2L, C_2L
-                 ┌──┴──┐ Z_1L  m_1L                           ┌──┴──┐ Z_2L  m_2L
-                 └──┬──┘                                      └──┬──┘
-           K_1Lu, C_1Lu                                   K_2Lu, C_2Lu
-          ═══════╧══════ q_1L(t)                         ═══════╧══════ q_2L(t)
-        (right side the same with b_2, 1R, 2R; left wheels b_1 left of G)
-
-Coordinates (all from static equilibrium): Z (m, up, body heave at G), θ (rad, pitch, positive
-nose DOWN, Eq. (4): Z_S1 = Z − a_1 θ), φ (rad, roll, positive RIGHT side up, Eq. (4):
-Z_S1R = Z + b_2 φ), Z_1L, Z_1R, Z_2L, Z_2R (m, up, wheels; 1 front, 2 rear), Z_a (m, up,
-driver + seat).  Inputs: q_1L, q_1R, q_2L, q_2R (m, road height under each tyre).
-
-Corner kinematics, Eq. (4)::
-
-    Z_S1L = Z − a_1 θ − b_1 φ      Z_S1R = Z − a_1 θ + b_2 φ
-    Z_S2L = Z + a_2 θ − b_1 φ      Z_S2R = Z + a_2 θ + b_2 φ
-    Z_c   = Z − r_x θ − r_y φ      (seat mount: ahead of G by r_x, left of G by r_y)
-
-Forces, Eqs (1)-(3): tyre F_Kiu = K_iu (Z_i − q_i), F_Ciu = C_iu (Ż_i − q̇_i); suspension
-F_Ki = K_i (Z_Si − Z_i), F_Ci = C_i (Ż_Si − Ż_i); seat F_Ka = K_a (Z_a − Z_c), F_Ca = C_a (Ż_a −
-Ż_c).  They are all linear springs/dampers, so T, V, D below give exactly the Newton
-equations (6) with the forces of (1)-(3); the derivation is done by :mod:`bumplib.lagrange`.
-
-Parameters (Tab. 1, ``data/params/viet_dung_2025.toml``): M, J_x (roll), J_y (pitch), m_a,
-m_1L, m_1R, m_2L, m_2R, K_i, C_i (suspension), K_iu, C_iu (tyres), K_a, C_a (seat), a_1, a_2,
-b_1, b_2, r_x, r_y.  The speed V lives in the TOML's ``[scenario]`` table.
+This module is the declaration only: :func:`system` (its docstring carries the diagram,
+coordinates, parameters and equations), :func:`build`, :func:`printed_equations`.  The
+reproduction is in :mod:`bumplib.papers.viet_dung_2025`.
 """
 from __future__ import annotations
 
@@ -57,11 +25,11 @@ WHEELS = ("1L", "1R", "2L", "2R")  # 1 front, 2 rear; L left, R right
 COORDINATES = ("Z", "theta", "phi", "Z_1L", "Z_1R", "Z_2L", "Z_2R", "Z_a")
 INPUTS = tuple(f"q_{w}" for w in WHEELS)
 #: the parameter symbols of Tab. 1 by kind
-PARAMETER_KINDS = {"M m_a m_1L m_1R m_2L m_2R": "mass",
-                   "J_x J_y": "inertia",
-                   "K_1L K_1R K_2L K_2R K_1Lu K_1Ru K_2Lu K_2Ru K_a": "stiffness",
-                   "C_1L C_1R C_2L C_2R C_1Lu C_1Ru C_2Lu C_2Ru C_a": "damping",
-                   "a_1 a_2 b_1 b_2 r_x r_y": "length"}
+PARAMETERS = {"M m_a m_1L m_1R m_2L m_2R": "mass",
+              "J_x J_y": "inertia",
+              "K_1L K_1R K_2L K_2R K_1Lu K_1Ru K_2Lu K_2Ru K_a": "stiffness",
+              "C_1L C_1R C_2L C_2R C_1Lu C_1Ru C_2Lu C_2Ru C_a": "damping",
+              "a_1 a_2 b_1 b_2 r_x r_y": "length"}
 
 
 def corner_heights(Z, theta, phi):
@@ -75,8 +43,46 @@ def corner_heights(Z, theta, phi):
 
 @lru_cache(maxsize=None)
 def system() -> LagrangianSystem:
-    """T, V, D of the 8-DoF car + seat (Eqs (1)-(4)); equations derived, not typed in."""
-    syms, kinds = symbols_with_kinds(PARAMETER_KINDS)
+    """T, V, D of the 8-DoF car + seat (Eqs (1)-(4)); equations derived, not typed in.
+
+    ::
+
+                     front (x forward)                              rear
+            left  Z_S1L ●──────────────── a_1 ──── G ──── a_2 ──────────● Z_S2L
+                        │         r_x ┌──────┐                           │
+                        │   seat Z_c ─┤ m_a  │ Z_a   (r_x ahead, r_y left of G)
+                        │             └──┬───┘ K_a, C_a                  │
+            body M, J_y (pitch θ), J_x (roll φ), heave Z at the centre of gravity G
+                        │                                                │
+                K_1L, C_1L                                          K_2L, C_2L
+                     ┌──┴──┐ Z_1L  m_1L                           ┌──┴──┐ Z_2L  m_2L
+                     └──┬──┘                                      └──┬──┘
+               K_1Lu, C_1Lu                                   K_2Lu, C_2Lu
+              ═══════╧══════ q_1L(t)                         ═══════╧══════ q_2L(t)
+            (right side the same with b_2, 1R, 2R; left wheels b_1 left of G)
+
+    Coordinates (all from static equilibrium): Z (m, up, body heave at G), θ (rad, pitch, positive
+    nose DOWN, Eq. (4): Z_S1 = Z − a_1 θ), φ (rad, roll, positive RIGHT side up, Eq. (4):
+    Z_S1R = Z + b_2 φ), Z_1L, Z_1R, Z_2L, Z_2R (m, up, wheels; 1 front, 2 rear), Z_a (m, up,
+    driver + seat).  Inputs: q_1L, q_1R, q_2L, q_2R (m, road height under each tyre).
+
+    Corner kinematics, Eq. (4)::
+
+        Z_S1L = Z − a_1 θ − b_1 φ      Z_S1R = Z − a_1 θ + b_2 φ
+        Z_S2L = Z + a_2 θ − b_1 φ      Z_S2R = Z + a_2 θ + b_2 φ
+        Z_c   = Z − r_x θ − r_y φ      (seat mount: ahead of G by r_x, left of G by r_y)
+
+    Forces, Eqs (1)-(3): tyre F_Kiu = K_iu (Z_i − q_i), F_Ciu = C_iu (Ż_i − q̇_i); suspension
+    F_Ki = K_i (Z_Si − Z_i), F_Ci = C_i (Ż_Si − Ż_i); seat F_Ka = K_a (Z_a − Z_c), F_Ca = C_a (Ż_a −
+    Ż_c).  They are all linear springs/dampers, so T, V, D below give exactly the Newton
+    equations (6) with the forces of (1)-(3); the derivation is done by :mod:`bumplib.lagrange`.
+
+    Parameters (Tab. 1, ``data/params/viet_dung_2025.toml``): M, J_x (roll), J_y (pitch), m_a,
+    m_1L, m_1R, m_2L, m_2R, K_i, C_i (suspension), K_iu, C_iu (tyres), K_a, C_a (seat), a_1, a_2,
+    b_1, b_2, r_x, r_y.  The speed V lives in the TOML's ``[scenario]`` table.
+
+    """
+    syms, kinds = symbols_with_kinds(PARAMETERS)
     p = {s.name: s for s in syms}
     Z, th, ph, Z1L, Z1R, Z2L, Z2R, Za = dynamicsymbols(" ".join(COORDINATES))
     wheels = dict(zip(WHEELS, (Z1L, Z1R, Z2L, Z2R)))
@@ -208,5 +214,5 @@ def printed_equations() -> dict:
     return rows
 
 
-__all__ = ["COORDINATES", "INPUTS", "PAPER", "PARAMETER_KINDS", "WHEELS", "build",
-           "corner_heights", "forces", "newton_equations", "printed_equations", "system"]
+__all__ = ["COORDINATES", "INPUTS", "PAPER", "PARAMETERS", "WHEELS", "build", "corner_heights",
+           "forces", "newton_equations", "printed_equations", "system"]
