@@ -9,7 +9,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 NOTEBOOKS := $(sort $(wildcard notebooks/*.ipynb))
 
-.PHONY: reproduce test test-portable test-kernel test-pythons lab venv clean benchmark
+.PHONY: reproduce sync test test-portable test-kernel test-pythons lab venv clean benchmark
 
 venv: $(STAMP)
 
@@ -20,12 +20,18 @@ $(STAMP): requirements.txt pyproject.toml
 	$(BIN)/python -m pip install --quiet --no-deps -e .
 	touch $(STAMP)
 
-reproduce: $(STAMP)
+# notebooks/<name>.md (MyST text, the form to review and edit) <-> notebooks/<name>.ipynb
+# (with the outputs nbval compares): the newer of each pair updates the other, outputs kept
+sync: $(STAMP)
+	$(BIN)/jupytext --sync --quiet $(NOTEBOOKS)
+
+reproduce: sync
 	rm -rf build/figures
 	BUMPLIB_WRITE_RESULTS=1 \
 	  $(BIN)/jupyter nbconvert --to notebook --execute --inplace \
 	  --ExecutePreprocessor.timeout=600 --ExecutePreprocessor.record_timing=False $(NOTEBOOKS)
 	$(BIN)/python scripts/strip_execution_metadata.py $(NOTEBOOKS)
+	$(BIN)/jupytext --sync --quiet $(NOTEBOOKS)
 	$(BIN)/python -c "from bumplib.ledger import write_report; print('wrote', write_report())"
 
 test: $(STAMP)

@@ -15,5 +15,6 @@ dependencies:
   - pytest=8.4.2
   - nbconvert=7.16.6
   - ipykernel=6.30.1
+  - jupytext=1.19.8
   - pip:
       - -e .
