@@ -15,6 +15,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from . import files
+
 COLUMNS = ["id", "location", "quantity", "unit", "published", "ours", "rel_diff", "tolerance",
            "status", "explanation"]
 STATUSES = ("reproduced", "differs", "not-reproducible", "calibrated")
@@ -76,6 +78,14 @@ class Ledger:
             raise ValueError(f"claim id {id!r} recorded twice in {self.paper}")
         pub = _number(published)
         our = _number(ours)
+        for label, v in (("published", pub), ("ours", our)):
+            if isinstance(v, float) and not math.isfinite(v):
+                raise ValueError(
+                    f"claim {id!r}: {label} = {v}, not a number to compare: "
+                    + ("the computation failed or diverged; fix it before recording the "
+                       "claim, or record what happened as text with an explicit status"
+                       if label == "ours" else "give the value the paper prints (with its "
+                       "location), or text such as 'not given' with an explicit status"))
         rel = None
         if isinstance(pub, float) and isinstance(our, float) and pub != 0:
             rel = (our - pub) / abs(pub)
@@ -123,8 +133,7 @@ class Ledger:
             return None
         path = Path(root or repo_root()) / "results" / "claims" / f"{self.paper}.csv"
         path.parent.mkdir(parents=True, exist_ok=True)
-        round_frame(self.frame(), 6).to_csv(path, index=False)
-        return path
+        return files.write_text(path, round_frame(self.frame(), 6).to_csv(index=False))
 
 
 def _number(v):
@@ -185,9 +194,7 @@ def build_report(root: Path | None = None) -> str:
 
 def write_report(root: Path | None = None) -> Path:
     root = Path(root or repo_root())
-    path = root / "REPRODUCTION.md"
-    path.write_text(build_report(root))
-    return path
+    return files.write_text(root / "REPRODUCTION.md", build_report(root))
 
 
 if __name__ == "__main__":

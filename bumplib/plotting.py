@@ -9,6 +9,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
+from . import files
 from .ledger import repo_root, writing_enabled
 
 DPI = 80
@@ -20,7 +21,8 @@ def savefig(fig, paper: str, name: str, dpi: int = 110):
         return None
     path = repo_root() / "build" / "figures" / paper / f"{name}.png"
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    with files.replacing(path, "wb") as fh:      # a reader never sees half a PNG
+        fig.savefig(fh, format="png", dpi=dpi, bbox_inches="tight")
     return path
 
 

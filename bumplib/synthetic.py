@@ -73,7 +73,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import roads
+from . import files, roads
 
 GENERATOR = "bumplib.synthetic"
 VERSION = "1.0"
@@ -985,9 +985,7 @@ def generate(out_dir, scs=None) -> list[Path]:
     paths = []
     for res in simulate_all(scs):
         for name, data in render(res).items():
-            p = out_dir / name
-            p.write_bytes(data)
-            paths.append(p)
+            paths.append(files.write_bytes(out_dir / name, data))
     return paths
 
 

@@ -3,6 +3,8 @@ import sys
 
 import nbformat
 
+from bumplib import files
+
 for path in sys.argv[1:]:
     nb = nbformat.read(path, as_version=4)
     changed = False
@@ -10,5 +12,6 @@ for path in sys.argv[1:]:
         if "execution" in cell.get("metadata", {}):
             del cell.metadata["execution"]
             changed = True
-    if changed:
-        nbformat.write(nb, path)
+    if changed:                 # as nbformat.write writes it, but atomically
+        text = nbformat.writes(nb)
+        files.write_text(path, text if text.endswith("\n") else text + "\n")

@@ -52,3 +52,19 @@ def test_report_lists_every_claim(tmp_path):
     text = ledger.build_report(tmp_path)
     assert "| p1 | 1 | 0 | 0 | 0 | 1 |" in text
     assert "| a | Tab. 1 | x | mm | 10 | 10.2 | 0.02 | 0.05 | reproduced | why |" in text
+
+
+@pytest.mark.parametrize("bad", [float("nan"), float("inf"), -float("inf")])
+def test_a_claim_that_is_not_a_number_is_refused(bad):
+    """NaN or inf would be recorded as 'differs' (issue 17): a failed computation is an
+    error, not a verdict."""
+    led = bl.Ledger("demo")
+    with pytest.raises(ValueError, match=r"claim 'a': ours = .*not a number.*computation "
+                                         r"failed or diverged"):
+        led.claim("a", "Tab. 1", "x", "mm", 10.0, bad, 0.05)
+    with pytest.raises(ValueError, match=r"claim 'b': published = .*not a number"):
+        led.claim("b", "Tab. 1", "x", "mm", bad, 10.0, 0.05, status="not-reproducible")
+    import numpy as np
+    with pytest.raises(ValueError, match="not a number"):
+        led.claim("c", "Tab. 1", "x", "mm", 10.0, np.float32(bad), 0.05)
+    assert led.rows == []
