@@ -6,13 +6,14 @@ helpers and the claims ledger.  SI units throughout (convert at the edges with `
 """
 from importlib import import_module
 
-from . import lagrange, ledger, models, numeric, params, roads
+from . import files, lagrange, ledger, models, numeric, params, plausibility, roads
 from .lagrange import LagrangianSystem
 from .ledger import Ledger
 from .numeric import LinearModel, NonlinearModel, ParameterError
 from .params import Params, load_params
+from .plausibility import PlausibilityWarning
 from .roads import kmh
-from .simulate import WheelLiftWarning, simulate
+from .simulate import TimeStepWarning, WheelLiftWarning, simulate
 from . import sweeps
 from .sweeps import sweep  # the function; the batch machinery is bumplib.sweeps
 
@@ -29,5 +30,6 @@ def __getattr__(name):
 
 
 __all__ = ["LagrangianSystem", "Ledger", "LinearModel", "NonlinearModel", "ParameterError",
+           "PlausibilityWarning", "TimeStepWarning", "files", "plausibility",
            "Params", "WheelLiftWarning", "kmh", "lagrange", "ledger", "load_params", "models",
            "numeric", "params", "roads", "simulate", "sweep", "sweeps", *_LAZY]

@@ -17,7 +17,9 @@ coefficient, so a notebook can list every typo in a machine-readable table.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+import functools
 from functools import cached_property
+from types import MappingProxyType
 from typing import Mapping, Sequence
 
 import numpy as np
@@ -71,7 +73,7 @@ def name_of(f) -> str:
     return str(f)
 
 
-@dataclass
+@dataclass(frozen=True, eq=False)
 class LagrangianSystem:
     """A mechanical model given by its energies.
 
@@ -114,10 +116,15 @@ class LagrangianSystem:
     source: str = ""
 
     def __post_init__(self):
-        self.coordinates = list(self.coordinates)
-        self.inputs = list(self.inputs)
-        self.T, self.V, self.D = (sm.sympify(e) for e in (self.T, self.V, self.D))
-        self.V_gravity = sm.sympify(self.V_gravity)
+        # immutable (frozen, tuples, read-only mappings): numeric models cache what is
+        # lambdified from a system per system object, which must therefore never change
+        fix = functools.partial(object.__setattr__, self)
+        fix("coordinates", tuple(self.coordinates))
+        fix("inputs", tuple(self.inputs))
+        for key in ("T", "V", "D", "V_gravity"):
+            fix(key, sm.sympify(getattr(self, key)))
+        for key in ("parameter_kinds", "outputs", "tyre_forces", "input_positions"):
+            fix(key, MappingProxyType(dict(getattr(self, key))))
         for s, kind in self.parameter_kinds.items():
             if kind not in PARAMETER_KINDS:
                 raise ValueError(f"parameter {s}: kind {kind!r} is not one of {PARAMETER_KINDS}")

@@ -2,32 +2,89 @@
 
 Symbolic systems are lambdified once (``cse=True``) and cached per system, so building a
 model for a new parameter set costs one call of the generated function.
+
+A :class:`LinearModel` is immutable: its matrices are read-only, so what the simulator
+caches for it (discretisations, scan plans) can never go stale.  Change a parameter by
+building a new model (``build(params.replace(k_s=...))``) or a matrix with
+:meth:`LinearModel.replace`.
 """
 from __future__ import annotations
 
 import functools
 import math
 from dataclasses import dataclass
+from types import MappingProxyType
 from typing import Mapping
 
 import numpy as np
 import pandas as pd
 import scipy.linalg as sla
 
+from . import plausibility
+from .plausibility import ParameterError, PlausibilityWarning  # noqa: F401 (public here)
+
 OUTPUT_GROUPS = ("q", "q_dot", "q_ddot", "r", "r_dot")
 
+#: what a LinearModel's read-only arrays say when someone tries to change them
+REBUILD_HINT = ("a LinearModel is immutable (simulations cache its discretisation). To "
+                "change a parameter, build a new model from the changed parameter set, e.g. "
+                "bl.models.quarter_car.build(p.replace(k_s=2 * p['k_s'])); to change a "
+                "matrix itself, model.replace(K=new_K) returns a new model")
 
-@dataclass
+
+class ModelArray(np.ndarray):
+    """A read-only array of a :class:`LinearModel`: changing it in place raises a
+    ``ValueError`` that says how to get a changed model (:data:`REBUILD_HINT`).
+
+    Anything computed from it (``2 * m.K``, ``np.linalg.solve(m.K, g)``, ``m.K.copy()``
+    aside) is a plain, writable numpy array.
+    """
+
+    def __array_ufunc__(self, ufunc, method, *inputs, out=None, **kwargs):
+        if out is not None:
+            if any(isinstance(o, ModelArray) and not o.flags.writeable for o in out):
+                raise ValueError(f"cannot change a model matrix in place: {REBUILD_HINT}")
+            kwargs["out"] = tuple(o.view(np.ndarray) if isinstance(o, ModelArray) else o
+                                  for o in out)
+        inputs = tuple(a.view(np.ndarray) if isinstance(a, ModelArray) else a
+                       for a in inputs)
+        return getattr(ufunc, method)(*inputs, **kwargs)
+
+    def __array_wrap__(self, array, context=None, return_scalar=False):
+        array = array.view(np.ndarray)
+        return array[()] if return_scalar else array
+
+    def __setitem__(self, key, value):
+        if not self.flags.writeable:
+            raise ValueError(f"cannot change a model matrix in place: {REBUILD_HINT}")
+        super().__setitem__(key, value)
+
+
+def frozen(a) -> ModelArray:
+    """A read-only float copy of ``a`` (see :class:`ModelArray`)."""
+    out = np.array(a, dtype=float).view(ModelArray)
+    out.flags.writeable = False
+    return out
+
+
+@dataclass(frozen=True)
 class Output:
-    """A linear output ``y = Σ_g rows[g] · g`` over q, q̇, q̈, r, ṙ, plus a static offset."""
+    """A linear output ``y = Σ_g rows[g] · g`` over q, q̇, q̈, r, ṙ, plus a static offset.
 
-    rows: dict
+    Immutable: ``rows`` is a read-only mapping of read-only arrays.
+    """
+
+    rows: Mapping
     static: float = 0.0
     unit: str = ""
 
+    def __post_init__(self):
+        object.__setattr__(self, "rows", MappingProxyType(
+            {g: r if isinstance(r, ModelArray) and not r.flags.writeable else frozen(r)
+             for g, r in self.rows.items()}))
 
-class ParameterError(ValueError):
-    """A parameter set that does not fit a model (missing, unknown or implausible values)."""
+    def __reduce__(self):          # MappingProxyType does not pickle
+        return (Output, (dict(self.rows), self.static, self.unit))
 
 
 class LinearModel:
@@ -51,7 +108,19 @@ class LinearModel:
 
     Build it from numpy matrices directly (a textbook model needs no SymPy) or from a
     symbolic system with :func:`from_system`.
+
+    The model is immutable: M, C, K, B_r, B_rdot, gravity and the output rows are read-only
+    arrays (:class:`ModelArray`) that cannot be reassigned either, so ``m.K *= 2`` raises a
+    ``ValueError`` instead of leaving the simulator's cached discretisation stale.  To
+    change a parameter of a model built from a parameter set, rebuild it
+    (``bl.models.quarter_car.build(p.replace(k_s=3e4))``: outputs such as tyre forces
+    follow the new values); to change a matrix itself, :meth:`replace` returns a new model.
+    :meth:`add_output` is the one change allowed in place (it adds a column and drops the
+    cached plans).
     """
+
+    #: attributes fixed at construction (their arrays are read-only; reassigning raises)
+    FROZEN = ("M", "C", "K", "B_r", "B_rdot", "gravity")
 
     def __init__(self, M, C, K, B_r, B_rdot=None, coordinates=None, inputs=None,
                  outputs=None, gravity=None, tyre_forces=None, input_positions=None,
@@ -74,7 +143,10 @@ class LinearModel:
         except sla.LinAlgError:
             raise ValueError("M is not positive definite: a mass or inertia is zero or "
                              "negative") from None
-        self.M, self.C, self.K, self.B_r, self.B_rdot = M, C, K, B_r, B_rdot
+        for label, a in (("M", M), ("C", C), ("K", K), ("B_r", B_r), ("B_rdot", B_rdot)):
+            object.__setattr__(self, label, frozen(a))
+        self._cache = {}
+        self._outputs: dict[str, Output] = {}
         self.coordinates = list(coordinates or [f"q{i}" for i in range(n)])
         self.inputs = list(inputs or [f"r{j}" for j in range(m)])
         if len(self.coordinates) != n or len(self.inputs) != m:
@@ -82,8 +154,10 @@ class LinearModel:
                              f"or {len(self.inputs)} input names for {m} inputs")
         self.name = name
         self.params = params
-        self.gravity = None if gravity is None else np.asarray(gravity, float).reshape(n)
-        self.outputs: dict[str, Output] = {}
+        G = None if gravity is None else frozen(np.asarray(gravity, float).reshape(n))
+        object.__setattr__(self, "gravity", G)
+        if G is not None:      # q0 = K⁻¹ G must exist (numpy's bare LinAlgError otherwise)
+            plausibility.check_static_equilibrium(M, K, self.coordinates, name)
         self.tyre_forces = dict(tyre_forces or {})
         self.input_positions = dict(input_positions or {})
         for key, out in (outputs or {}).items():
@@ -109,8 +183,58 @@ class LinearModel:
         static = 0.0
         if self.gravity is not None:
             static = float(rows["q"] @ self.static_deflection())
-        self.outputs[name] = Output(rows, static, unit)
+        self._outputs[name] = Output(rows, static, unit)
+        self._cache.clear()          # plans hold the rows of the columns they compute
         return self
+
+    @property
+    def outputs(self) -> Mapping[str, Output]:
+        """Named outputs, name -> :class:`Output` (read-only; add with :meth:`add_output`)."""
+        return MappingProxyType(self._outputs)
+
+    def replace(self, **changes) -> "LinearModel":
+        """A new model with some constructor arguments changed (this one is unchanged).
+
+        ``m.replace(K=2 * m.K)``, ``m.replace(C=C_new, name="stiffer dampers")``.  Accepts
+        M, C, K, B_r, B_rdot, gravity, coordinates, inputs, tyre_forces, input_positions,
+        name and params.  Named outputs keep their rows (static offsets are recomputed):
+        rows are not derived from the matrices, so a tyre force ``k_t (r − z_u)`` keeps
+        the old k_t when K changes.  ``params`` becomes None unless given, because the
+        changed matrices no longer follow from it.  For a model built from a parameter
+        set, rebuilding with the changed parameter is usually what you want.
+        """
+        args = {key: getattr(self, key) for key in
+                ("M", "C", "K", "B_r", "B_rdot", "coordinates", "inputs", "gravity",
+                 "tyre_forces", "input_positions", "name")}
+        args["params"] = None
+        unknown = sorted(set(changes) - set(args))
+        if unknown:
+            raise TypeError(f"replace() got unknown argument(s) {unknown}; it accepts "
+                            f"{sorted(args)}")
+        args.update(changes)
+        args["outputs"] = {key: out for key, out in self._outputs.items()}
+        return LinearModel(**args)
+
+    def __setattr__(self, key, value):
+        if key in self.FROZEN or key in ("outputs", "_cache"):
+            if key in self.__dict__ or key == "outputs":
+                raise AttributeError(f"cannot assign {key!r}: {REBUILD_HINT}")
+        object.__setattr__(self, key, value)
+
+    def __setstate__(self, state):    # unpickling: the arrays come back writable
+        for key in self.FROZEN:
+            if state.get(key) is not None:
+                state[key] = frozen(state[key])
+        object.__getattribute__(self, "__dict__").update(state)
+
+    def _cached(self, key, build):
+        """``build()`` computed once per model and key (discretisations, plans, f_max)."""
+        hit = self._cache.get(key)
+        if hit is None:
+            if len(self._cache) > 64:
+                self._cache.clear()
+            hit = self._cache[key] = build()
+        return hit
 
     def static_deflection(self) -> np.ndarray:
         """``q0 = K⁻¹ G``: the static equilibrium under gravity (zero without gravity)."""
@@ -123,6 +247,15 @@ class LinearModel:
         """Undamped natural frequencies from ``K φ = ω² M φ``, ascending, in Hz."""
         w2 = sla.eigh(self.K, self.M, eigvals_only=True)
         return np.sqrt(np.clip(w2, 0.0, None)) / (2 * math.pi)
+
+    def fastest_mode(self) -> tuple[float, str]:
+        """``(frequency in Hz, dominant coordinate)`` of the highest undamped natural
+        frequency: what a time step must resolve."""
+        def find():
+            f, phi = plausibility.mode_frequencies(self.M, self.K)
+            return float(f[-1]), plausibility.dominant(f, phi, self.M, f.size - 1,
+                                                       self.coordinates)
+        return self._cached("fastest_mode", find)
 
     def state_matrix(self) -> np.ndarray:
         n = len(self.coordinates)
@@ -239,8 +372,11 @@ def lambdified_flat(system):
     return sm.lambdify([system.parameters], flat, modules="numpy", cse=True), layout
 
 
-def check_parameters(system, params: Mapping[str, float], strict: bool = True) -> list:
-    """Validate a parameter mapping against a system: names, finiteness, signs by kind."""
+def check_parameters(system, params: Mapping[str, float], strict: bool = True,
+                     warn: bool = True) -> list:
+    """Validate a parameter mapping against a system: names, finiteness, signs by kind,
+    and (``warn``) one :class:`PlausibilityWarning` per value outside the generous ranges
+    of road vehicles (:data:`bumplib.plausibility.RANGES`, with the likely unit mistake)."""
     names = [s.name for s in system.parameters]
     missing = [n for n in names if n not in params]
     if missing:
@@ -249,7 +385,7 @@ def check_parameters(system, params: Mapping[str, float], strict: bool = True) -
     if strict and unknown:
         raise ParameterError(f"{system.name}: unknown parameter(s) {unknown} (the model uses "
                              f"{names}); remove them or pass strict=False")
-    kinds = {s.name: k for s, k in system.parameter_kinds.items()}
+    kinds = parameter_kinds(system)
     vals = []
     for n in names:
         v = params[n]
@@ -265,25 +401,53 @@ def check_parameters(system, params: Mapping[str, float], strict: bool = True) -
         if kind in ("stiffness", "damping") and v < 0:
             raise ParameterError(f"parameter {n!r} is a {kind} and must be >= 0, got {v}")
         vals.append(v)
+    if warn:
+        plausibility.warn_values(names, kinds, vals, f"{system.name}: ")
     return vals
 
 
+def parameter_kinds(system) -> dict:
+    """``{parameter name: kind}`` of a symbolic system (kinds of :mod:`bumplib.lagrange`)."""
+    return {s.name: k for s, k in system.parameter_kinds.items()}
+
+
 def from_system(system, params: Mapping[str, float], strict: bool = True) -> LinearModel:
-    """Numeric :class:`LinearModel` of a symbolic linear system for one parameter set."""
+    """Numeric :class:`LinearModel` of a symbolic linear system for one parameter set.
+
+    Checks the parameters (:func:`check_parameters`), refuses a tyre without stiffness and
+    a singular stiffness matrix (:class:`ParameterError`: no static equilibrium), and
+    warns (:class:`PlausibilityWarning`) about natural frequencies outside 0.3–100 Hz.
+    """
     vals = check_parameters(system, params, strict)
+    names, kinds = [s.name for s in system.parameters], parameter_kinds(system)
+    hints = plausibility.parameter_hints(names, kinds, vals)
     M, C, K, B_r, B_rdot, G, out_rows, pos = _lambdified(system)(vals)
     outputs = {name: {g: np.asarray(r, float).reshape(-1) for g, r in zip(OUTPUT_GROUPS, rows)}
                for name, rows in zip(system.outputs, out_rows)}
+    inputs = system.input_names
+    for wheel, oname in system.tyre_forces.items():
+        k_road = outputs[oname]["r"][inputs.index(wheel)]   # ∂F_tyre/∂r: the tyre stiffness
+        if k_road == 0:
+            raise ParameterError(
+                f"{system.name}: the tyre at {wheel} has no stiffness (its force does not "
+                "depend on the road height), so the wheel does not rest on the road and has "
+                "no static equilibrium; give the tyre a vertical stiffness (a car tyre: "
+                f"about 2e5 N/m){hints}")
     positions = {}
     for (k, p), v in zip(system.input_positions.items(), pos):
         side = next((s for s in p if isinstance(s, str)), None)
         positions[k] = (float(v[0]) if v else 0.0, side)
-    model = LinearModel(M, C, K, B_r, B_rdot, system.coordinate_names, system.input_names,
-                        gravity=np.asarray(G, float).reshape(-1), name=system.name,
-                        tyre_forces=None, input_positions=positions, params=params)
+    try:
+        model = LinearModel(M, C, K, B_r, B_rdot, system.coordinate_names, inputs,
+                            gravity=np.asarray(G, float).reshape(-1), name=system.name,
+                            tyre_forces=None, input_positions=positions, params=params)
+    except ParameterError as e:
+        raise ParameterError(f"{e}{hints}") from None
     for name, rows in outputs.items():
         model.add_output(name, **rows)
     model.tyre_forces = dict(system.tyre_forces)
+    plausibility.check_model_frequencies(model.M, model.K, model.coordinates,
+                                         f"{system.name}: ", hints)
     return model
 
 

@@ -209,6 +209,78 @@ def _grid(t_end, dt):
     return n
 
 
+class TimeStepWarning(UserWarning):
+    """The time step is too long for the model's fastest mode: its peaks are sampled too
+    coarsely (or aliased) in the result."""
+
+
+#: samples per period of the fastest mode below which simulate and sweep warn
+SAMPLES_PER_PERIOD = 10
+
+
+def output_names(outputs, what: str = "outputs"):
+    """``outputs`` as a list of column names: one name (a str) is a list of one; None stays
+    None.  Anything else must be an iterable of str."""
+    if outputs is None or isinstance(outputs, str):
+        return outputs if outputs is None else [outputs]
+    try:
+        names = list(outputs)
+    except TypeError:
+        raise TypeError(f"{what} must be a column name or a list of them, got "
+                        f"{type(outputs).__name__}") from None
+    bad = [o for o in names if not isinstance(o, str)]
+    if bad:
+        raise TypeError(f"{what} must be column names (str); got {bad!r}")
+    return names
+
+
+def initial_state(model, x0, batch: int | None = None) -> np.ndarray:
+    """``x0`` checked: 2n finite values ``[q, q̇]`` (or ``(batch, 2n)``); zeros for None."""
+    n = len(model.coordinates)
+    if x0 is None:
+        return np.zeros(2 * n) if batch is None else np.zeros((batch, 2 * n))
+    order = [*model.coordinates, *(c + "_dot" for c in model.coordinates)]
+    try:
+        x = np.array(x0, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"x0 must be numbers [q, q̇] in the order {order}; got "
+                        f"{type(x0).__name__}") from None
+    shapes = [(2 * n,)] + ([] if batch is None else [(batch, 2 * n)])
+    if x.shape not in shapes:
+        if x.ndim == 1:
+            got = f"{x.size} value(s)"
+        else:
+            got = f"an array of shape {x.shape}"
+        raise ValueError(f"x0 must hold the 2n = {2 * n} initial values [q, q̇] in the "
+                         f"order {order}" + (f" (or one such row per case, shape "
+                                             f"({batch}, {2 * n}))" if batch else "")
+                         + f"; got {got}")
+    if not np.all(np.isfinite(x)):
+        bad = [order[i % (2 * n)] for i in np.flatnonzero(~np.isfinite(x.reshape(-1)))]
+        raise ValueError(f"x0 contains NaN or inf (at {sorted(set(bad))}); give finite "
+                         "initial values (m, rad, m/s, rad/s), or None for rest")
+    return x
+
+
+def check_time_step(model, dt: float) -> None:
+    """Warn (:class:`TimeStepWarning`) when ``dt`` gives fewer than
+    :data:`SAMPLES_PER_PERIOD` samples per period of the model's fastest mode."""
+    fastest = getattr(model, "fastest_mode", None)
+    if fastest is None:                     # NonlinearModel: no linear modes to check
+        return
+    f, coordinate = fastest()
+    if f <= 0 or dt * f * SAMPLES_PER_PERIOD <= 1 + 1e-9:
+        return
+    from .plausibility import warn_outside
+
+    warn_outside(
+        f"{model.name}: dt = {dt:g} s does not resolve the fastest mode ({f:.3g} Hz, mostly "
+        f"{coordinate}): {1 / (f * dt):.2g} samples per period, so peaks of every output "
+        "that contains it are sampled too coarsely" + (" or aliased" if f * dt > 0.5 else "")
+        + f". Use dt <= {1 / (SAMPLES_PER_PERIOD * f):.2g} s ({SAMPLES_PER_PERIOD} samples "
+        "per period); the cost grows only linearly", TimeStepWarning)
+
+
 def simulate(model, road, t_end: float, dt: float = 1e-3, x0=None, outputs=None,
              check_tyres: bool = True, **nonlinear_options) -> pd.DataFrame:
     """Simulate a model driven by road knots from t = 0 to ``t_end`` on a grid of ``dt``.
@@ -223,7 +295,7 @@ def simulate(model, road, t_end: float, dt: float = 1e-3, x0=None, outputs=None,
     t_end, dt : float (s)
     x0 : array (2n,), optional
         Initial ``[q, q̇]``; default the static equilibrium (zeros).
-    outputs : list of str, optional
+    outputs : list of str, or one str, optional
         Columns to keep (default: every coordinate, its rate and acceleration, the inputs
         and all named outputs).  Only these (plus the tyre forces, for the lift check) are
         computed, so naming the few you need is also faster.
@@ -234,18 +306,21 @@ def simulate(model, road, t_end: float, dt: float = 1e-3, x0=None, outputs=None,
     the road inputs, and named outputs.  One-sided values at a step are the values just
     after it.  A :class:`WheelLiftWarning` names the wheel and time when a tyre force would
     become tensile; the same events are in ``result.attrs["wheel_lift"]`` (a list of dicts:
-    wheel, t_first_s, min_total_force_N, static_force_N) for tables.
+    wheel, t_first_s, min_total_force_N, static_force_N) for tables.  A
+    :class:`TimeStepWarning` says when ``dt`` gives fewer than 10 samples per period of the
+    model's fastest mode (linear models).
     """
     n_steps = _grid(t_end, dt)
     knots_df = _as_knots(model, road)
     knots = Knots(snap_to_grid(knots_df.index.to_numpy(float), dt), knots_df.to_numpy(float))
+    outputs = output_names(outputs)
+    xs0 = initial_state(model, x0)
     if isinstance(model, NonlinearModel):
-        return _simulate_nonlinear(model, knots, n_steps, dt, x0, **nonlinear_options)
+        return _simulate_nonlinear(model, knots, n_steps, dt, xs0, **nonlinear_options)
     if nonlinear_options:
         raise TypeError(f"unexpected options for a linear model: {sorted(nonlinear_options)}")
+    check_time_step(model, dt)
     disc = _discretisation(model, dt)
-    n = len(model.coordinates)
-    xs0 = np.zeros(2 * n) if x0 is None else np.asarray(x0, float).reshape(2 * n).copy()
     tk = np.arange(n_steps + 1) * dt
     with blas_threads(1):      # small products: OpenBLAS threads only add overhead
         return _fast_result(model, disc, knots, n_steps, tk, xs0, outputs, check_tyres)
@@ -261,9 +336,11 @@ def simulate_reference(model: LinearModel, road, t_end: float, dt: float = 1e-3,
     n_steps = _grid(t_end, dt)
     knots_df = _as_knots(model, road)
     knots = Knots(snap_to_grid(knots_df.index.to_numpy(float), dt), knots_df.to_numpy(float))
+    outputs = output_names(outputs)
+    xs0 = initial_state(model, x0)
+    check_time_step(model, dt)
     disc = _discretisation(model, dt)
     n = len(model.coordinates)
-    xs0 = np.zeros(2 * n) if x0 is None else np.asarray(x0, float).reshape(2 * n).copy()
     tk = np.arange(n_steps + 1) * dt
     r0, _ = knots.right(tk[:1])
     xs0[n:] -= disc.E @ r0[0]
@@ -323,17 +400,9 @@ def _check_tyre(model, wheel, oname, force, tk, stacklevel=4):
             "static_force_N": float(static)}
 
 
-_DISC_CACHE: dict = {}
-
-
 def _discretisation(model, dt) -> Discretisation:
-    key = (id(model), float(dt))
-    hit = _DISC_CACHE.get(key)
-    if hit is None or hit.model is not model:
-        if len(_DISC_CACHE) > 64:
-            _DISC_CACHE.clear()
-        hit = _DISC_CACHE[key] = Discretisation(model, dt)
-    return hit
+    """The model's FOH matrices for dt, cached on the (immutable) model itself."""
+    return model._cached(("discretisation", float(dt)), lambda: Discretisation(model, dt))
 
 
 def _assemble(model, disc, knots, tk, X, outputs, check_tyres):
@@ -1450,25 +1519,21 @@ def _scratch(name: str, shape, zero: bool = False) -> np.ndarray:
     return a
 
 
-_PLAN_CACHE: dict = {}
-
-
 def _plan(model, dt, columns):
-    """Cached :class:`ScanPlan`; ``columns=None`` gives the state x itself."""
-    key = (id(model), float(dt), None if columns is None else tuple(columns))
-    hit = _PLAN_CACHE.get(key)
-    if hit is None or hit[0] is not model:
-        if len(_PLAN_CACHE) > 64:
-            _PLAN_CACHE.clear()
+    """:class:`ScanPlan` for these columns, cached on the model (``columns=None``: the
+    state x itself).  The key holds the names, so renamed coordinates cannot hit a plan
+    built for others; :meth:`LinearModel.add_output` drops the model's plans."""
+    key = ("plan", float(dt), None if columns is None else tuple(columns),
+           tuple(model.coordinates), tuple(model.inputs))
+
+    def build():
         if columns is None:
             disc = _discretisation(model, dt)
             ns, m = disc.B.shape
-            plan = ScanPlan(disc.A, disc.B, disc.Phi, disc.G1, disc.G2, np.eye(ns),
+            return ScanPlan(disc.A, disc.B, disc.Phi, disc.G1, disc.G2, np.eye(ns),
                             np.zeros((ns, m)), np.zeros((ns, m)), dt, default_block(ns))
-        else:
-            plan = ScanPlan.for_model(model, dt, columns)
-        hit = _PLAN_CACHE[key] = (model, plan)
-    return hit[1]
+        return ScanPlan.for_model(model, dt, columns)
+    return model._cached(key, build)
 
 
 def _simulate_nonlinear(model: NonlinearModel, knots: Knots, n_steps, dt, x0,
@@ -1479,7 +1544,7 @@ def _simulate_nonlinear(model: NonlinearModel, knots: Knots, n_steps, dt, x0,
     n = len(model.coordinates)
     tk = np.arange(n_steps + 1) * dt
     t_end = tk[-1]
-    x = np.zeros(2 * n) if x0 is None else np.asarray(x0, float).reshape(2 * n).copy()
+    x = np.array(x0, float)          # checked by simulate (initial_state)
     # restart only where the road's slope changes or it steps (collinear knots need none)
     inner = np.unique(knots.t[(knots.t > 0) & (knots.t < t_end)])
     if inner.size:

@@ -103,15 +103,22 @@ _TEMPLATES: dict = {}
 
 
 def _knot_template(prof):
-    """Breakpoints and steps of a profile with their one-sided heights (cached per object)."""
-    hit = _TEMPLATES.get(id(prof))
-    if hit is not None and hit[0] is prof:
+    """Breakpoints and steps of a profile with their one-sided heights.
+
+    Cached by content: a profile's ``components`` list can change, so the key is the
+    components themselves (immutable :class:`~bumplib.roads.Placed` bumps and
+    roughness), each kept alive by the cache so their ids cannot be reused.
+    """
+    comps = tuple(prof.components)
+    key = tuple(id(c) for c in comps)
+    hit = _TEMPLATES.get(key)
+    if hit is not None and all(a is b for a, b in zip(hit[0], comps)):
         return hit[1]
     X = np.unique(np.concatenate([prof.breakpoints(), prof.steps()]))
     out = (X, prof.height(X, side="left"), prof.height(X, side="right"))
     if len(_TEMPLATES) > 64:
         _TEMPLATES.clear()
-    _TEMPLATES[id(prof)] = (prof, out)
+    _TEMPLATES[key] = (comps, out)
     return out
 
 
@@ -486,7 +493,9 @@ def grid_road_knots(road: GridRoad, b: int, inputs: Sequence[str]) -> pd.DataFra
 # batched simulation
 
 def _columns(model, outputs):
-    cols = list(outputs)
+    cols = _simulate.output_names(outputs)
+    if cols is None:
+        raise ValueError("name the output columns to compute, e.g. outputs=['Z_ddot']")
     allowed = _simulate.column_names(model)
     unknown = [c for c in cols if c not in allowed]
     if unknown:
@@ -512,7 +521,15 @@ def simulate_roads(model, road: GridRoad, outputs: Sequence[str], x0=None,
 def _z0(plan, road, x0, n):
     if x0 is None:
         return None
-    x0 = np.array(np.broadcast_to(np.asarray(x0, float), (max(road.shape[0], plan.Mb), 2 * n)))
+    B = max(road.shape[0], plan.Mb)
+    x = np.asarray(x0, float)
+    if x.shape not in ((2 * n,), (B, 2 * n)):
+        raise ValueError(f"x0 must hold the 2n = {2 * n} initial values [q, q̇] (or one row "
+                         f"per case, shape ({B}, {2 * n})); got shape {x.shape}")
+    if not np.all(np.isfinite(x)):
+        raise ValueError("x0 contains NaN or inf; give finite initial values, or None for "
+                         "rest")
+    x0 = np.array(np.broadcast_to(x, (B, 2 * n)))
     E = plan.B[:, :n, :]                 # first block of B is E = M⁻¹ B_rdot
     s0 = road.s0
     x0[:, n:] -= np.einsum("bnm,bm->bn", np.broadcast_to(E, (x0.shape[0],) + E.shape[1:]),
@@ -535,7 +552,7 @@ def model_stack(system, param_sets: Sequence[Mapping[str, float]], outputs=None)
     param_sets = list(param_sets)
     if not param_sets:
         raise ValueError("no parameter sets")
-    check_parameters(system, param_sets[0])          # names, kinds: once, in full
+    check_parameters(system, param_sets[0], warn=False)   # names, kinds: once, in full
     table = np.array([[float(p[n]) for n in names] for p in param_sets])
     kinds = {s.name: k for s, k in system.parameter_kinds.items()}
     bad = ~np.isfinite(table)
@@ -546,7 +563,7 @@ def model_stack(system, param_sets: Sequence[Mapping[str, float]], outputs=None)
             bad[:, i] |= table[:, i] < 0
     if bad.any():
         r, i = np.argwhere(bad)[0]
-        check_parameters(system, param_sets[r])      # raises the precise message
+        check_parameters(system, param_sets[r], warn=False)   # raises the precise message
         raise ValueError(f"parameter {names[i]!r} = {table[r, i]} of set {r} is invalid")
     fn, layout = lambdified_flat(system)
     B = len(table)
@@ -750,8 +767,15 @@ class _Progress:
 def _cases_frame(cases) -> pd.DataFrame:
     if isinstance(cases, pd.DataFrame):
         df = cases.reset_index(drop=True)
-    elif isinstance(cases, Mapping):
-        df = pd.DataFrame({k: np.atleast_1d(v) for k, v in cases.items()})
+    elif isinstance(cases, Mapping):       # numbers are broadcast to the arrays' length
+        cols = {k: np.atleast_1d(np.asarray(v)) for k, v in cases.items()}
+        sizes = {k: v.size for k, v in cols.items() if v.size != 1 or np.ndim(cases[k])}
+        if len(set(sizes.values())) > 1:
+            raise ValueError(f"case columns have different lengths {sizes}; give every "
+                             "column one value per case (or one number for all), or build "
+                             "all combinations with bl.sweeps.grid(...)")
+        n = next(iter(sizes.values()), 1)
+        df = pd.DataFrame({k: np.broadcast_to(v.reshape(-1), (n,)) for k, v in cols.items()})
     else:
         df = pd.DataFrame(list(cases))
     if len(df) == 0:
@@ -767,17 +791,14 @@ def grid(**columns) -> pd.DataFrame:
 
 
 class _Job:
-    """Everything a chunk of cases needs (kept in a module global for forked workers)."""
+    """Everything a chunk of cases needs: one per :func:`sweep` call, handed to every chunk
+    (and, by fork, to the worker processes), so concurrent sweeps never share state."""
 
     def __init__(self, **kw):
         self.__dict__.update(kw)
 
 
-_JOB: _Job | None = None
-
-
-def _run_chunk(i0: int, i1: int) -> pd.DataFrame:
-    job = _JOB
+def _run_chunk(job: _Job, i0: int, i1: int) -> pd.DataFrame:
     cases = job.cases.iloc[i0:i1]
     B = len(cases)
     t = np.arange(job.n_steps + 1) * job.dt
@@ -914,8 +935,25 @@ def _long_format(job, cases, Y, t):
 def _metrics(job, Y, t) -> dict:
     """``{"<output>_<reducer>": (B,) values}`` of time series Y (B, N+1, p)."""
     B = Y.shape[0]
-    return {f"{name}_{rname}": np.asarray(fn(Y[:, :, c], t), float).reshape(B)
-            for c, name in enumerate(job.outputs) for rname, fn in job.reducers.items()}
+    out = {}
+    for c, name in enumerate(job.outputs):
+        for rname, fn in job.reducers.items():
+            v = fn(Y[:, :, c], t)
+            try:
+                v = np.asarray(v, float)
+            except (TypeError, ValueError):
+                raise TypeError(f"reducer {rname!r} returned {type(v).__name__}, not numbers; "
+                                f"{REDUCER_CONTRACT}") from None
+            if v.shape != (B,):
+                raise ValueError(f"reducer {rname!r} returned shape {v.shape} for {B} runs of "
+                                 f"{Y.shape[1]} samples; {REDUCER_CONTRACT}")
+            out[f"{name}_{rname}"] = v
+    return out
+
+
+#: what every reducer must do (said by the errors about one that does not)
+REDUCER_CONTRACT = ("a reducer takes y (runs, samples) and t (samples,) and returns one value "
+                    "per run, shape (runs,), e.g. lambda y, t: y.max(axis=1)")
 
 
 def _available_cores() -> int:
@@ -957,9 +995,10 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
         ``reducer=None``, chunk × (N+1) × len(outputs) floats of time series (road
         sweeps with reducers reduce a few roads at a time, inside the CPU cache).
     workers : processes (each with one BLAS thread): this one and forked copies, each
-        taking an equal share of the chunks (threads where fork is unavailable); default:
-        all cores when the first chunk (a quarter of ``chunk``, run alone) says the rest
-        would take more than about 1 s.
+        taking an equal share of the chunks (threads where fork is unavailable or the
+        sweep runs outside the main thread); default: all cores when the first chunk (a
+        quarter of ``chunk``, run alone) says the rest would take more than about 1 s.
+        Sweeps in several threads at once are independent (each call holds its own job).
     progress : show a progress line (default: only when the sweep runs longer than 3 s).
     check_tyres : for a model with gravity and tyre-force outputs (every model in
         ``bumplib.models``), also compute the tyre forces and add the columns
@@ -976,7 +1015,6 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
     Large studies: see the module docstring for running pieces of ``cases`` on a Dask
     cluster.
     """
-    global _JOB
     df = _cases_frame(cases)
     n_steps = _simulate._grid(t_end, dt)
     outputs = _columns(model, outputs)
@@ -1002,10 +1040,16 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
                          "column in cases) or one fixed road=<knots DataFrame>")
     if road is not None and any(c in df for c in ROAD_COLUMNS):
         raise ValueError("road= is one fixed road; cases cannot also set speed/scales")
+    if x0 is not None:
+        x0 = _simulate.initial_state(model, x0)
+    if param_cols:
+        _check_parameter_sets(system, base_params, df, param_cols, dt)
+    else:
+        _simulate.check_time_step(model, dt)
     chunk = int(chunk or (32 if param_cols else 64))
     tyres = dict(model.tyre_forces) if check_tyres and model.gravity is not None else {}
     columns = outputs + [o for o in tyres.values() if o not in outputs]
-    _JOB = _Job(model=model, cases=df, outputs=outputs, columns=columns, tyres=tyres,
+    job = _Job(model=model, cases=df, outputs=outputs, columns=columns, tyres=tyres,
                 reducers=reducers, t_end=t_end,
                 dt=dt, n_steps=n_steps, left=left, right=right, profile=profile, road=road,
                 system=system, base_params=base_params, param_cols=param_cols, x0=x0,
@@ -1017,7 +1061,7 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
     try:
         with blas_threads(1):      # many small products: BLAS threads only add overhead
             t0 = time.perf_counter()
-            parts = [_run_chunk(*bounds[0])]
+            parts = [_run_chunk(job, *bounds[0])]
             bar.update(bounds[0][1])
             rest = bounds[1:]
             est = (time.perf_counter() - t0) * (len(df) - first) / first
@@ -1026,18 +1070,68 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
                 workers = cores if (est > 1.0 and cores > 1) else 1
             workers = max(1, min(int(workers), len(rest) or 1))
             if workers > 1 and rest:
-                parts += _run_parallel(rest, workers, bar, bounds[0][1])
+                parts += _run_parallel(job, rest, workers, bar, bounds[0][1])
             else:
                 for i0, i1 in rest:
-                    parts.append(_run_chunk(i0, i1))
+                    parts.append(_run_chunk(job, i0, i1))
                     bar.update(i1)
     finally:
         bar.close()
-        _JOB = None
     res = pd.concat(parts, ignore_index=True)
     if tyres:
         _warn_wheel_lift(model, res, len(df))
     return res
+
+
+def _check_parameter_sets(system, base_params, df, param_cols, dt):
+    """Before any work, for all parameter sets at once (what :func:`from_system` checks for
+    one): values outside the ranges of road vehicles and natural frequencies outside
+    0.3–100 Hz (one :class:`PlausibilityWarning` each, counting the sets), a singular
+    stiffness matrix (:class:`ParameterError`, naming the case) and the time step against
+    the fastest mode of any set (:class:`~bumplib.simulate.TimeStepWarning`)."""
+    from . import plausibility as pl
+    from .numeric import parameter_kinds
+
+    names = [s.name for s in system.parameters]
+    kinds = parameter_kinds(system)
+    psets = [{**base_params, **row} for row in df[param_cols].to_dict("records")]
+    stack = model_stack(system, psets, outputs=[])
+    table = np.array([[float(p[n]) for n in names] for p in psets])
+    pl.warn_values(names, kinds, table, f"{system.name}: ")
+    Kt, _ = pl._scaled(stack["M"], stack["K"])
+    sv = np.linalg.svd(Kt, compute_uv=False)                       # (sets, n), descending
+    singular = sv[:, -1] <= pl.SINGULAR_RTOL * sv[:, 0]
+    if singular.any():
+        i = int(np.argmax(singular))
+        hints = pl.parameter_hints(names, kinds, table[i])
+        pl.check_static_equilibrium(stack["M"][i], stack["K"][i], stack["coordinates"],
+                                    f"{system.name}: case {i}", hints)
+    freqs, phi = pl.mode_frequencies(stack["M"], stack["K"])        # (sets, n)
+    lo, hi = pl.FREQUENCY_RANGE_HZ
+    coords = stack["coordinates"]
+
+    def name(i, j):
+        return pl.dominant(freqs[i], phi[i], stack["M"][i], j, coords)
+    for side, bad in (("low", freqs < lo), ("high", freqs > hi)):
+        rows = np.flatnonzero(bad.any(axis=1))
+        if rows.size:
+            i = rows[0]
+            j = int(np.flatnonzero(bad[i])[0 if side == "low" else -1])
+            where = (f"{system.name}: in {rows.size} of {len(psets)} parameter sets "
+                     f"(e.g. case {i}) a ")
+            pl.warn_outside(pl.frequency_messages([freqs[i, j]], [name(i, j)], where)[0])
+    i, j = np.unravel_index(np.argmax(freqs), freqs.shape)
+    _simulate.check_time_step(_FastestMode(system.name, float(freqs[i, j]), name(i, j)), dt)
+
+
+class _FastestMode:
+    """What :func:`bumplib.simulate.check_time_step` needs of a model: name, fastest mode."""
+
+    def __init__(self, name, hz, coordinate):
+        self.name, self._mode = name, (hz, coordinate)
+
+    def fastest_mode(self):
+        return self._mode
 
 
 def _warn_wheel_lift(model, res, n_cases):
@@ -1056,14 +1150,11 @@ def _warn_wheel_lift(model, res, n_cases):
             "min_tyre_force_N", _simulate.WheelLiftWarning, stacklevel=3)
 
 
-def _star_chunk(bounds):
-    return _run_chunk(*bounds)
-
-
-def _run_parallel(bounds, workers, bar, done):
+def _run_parallel(job, bounds, workers, bar, done):
     """Chunks split into ``workers`` contiguous shares: this process runs the first, forked
     copies of it the others (no pool, no pickling of the model; only the reduced frames
-    come back).  Without fork (Windows, macOS spawn): threads, which overlap less."""
+    come back).  Without fork (Windows, macOS spawn, or outside the main thread, see
+    :func:`_fork_ok`): threads, which overlap less."""
     shares = [[bounds[i] for i in idx] for idx in
               np.array_split(np.arange(len(bounds)), workers) if idx.size]
     if not _fork_ok():
@@ -1071,7 +1162,8 @@ def _run_parallel(bounds, workers, bar, done):
 
         with ThreadPoolExecutor(workers) as pool:
             out = []
-            for (i0, i1), part in zip(bounds, pool.map(_star_chunk, bounds)):
+            parts = pool.map(lambda b: _run_chunk(job, *b), bounds)
+            for (i0, i1), part in zip(bounds, parts):
                 out.append(part)
                 done += i1 - i0
                 bar.update(done)
@@ -1086,13 +1178,14 @@ def _run_parallel(bounds, workers, bar, done):
     try:
         for share in shares[:-1]:
             recv, send = ctx.Pipe(duplex=False)
-            proc = ctx.Process(target=_child, args=(share, send), daemon=True)
+            # fork: the child gets this process's memory, job included (nothing is pickled)
+            proc = ctx.Process(target=_child, args=(job, share, send), daemon=True)
             proc.start()
             send.close()
             children.append((proc, recv, share))
         own = []
         for i0, i1 in mine:
-            own.append(_run_chunk(i0, i1))
+            own.append(_run_chunk(job, i0, i1))
             done += (i1 - i0) * len(shares)          # the others run as fast
             bar.update(min(done, bar.total))
         out = []
@@ -1115,9 +1208,9 @@ def _run_parallel(bounds, workers, bar, done):
             recv.close()
 
 
-def _child(share, conn):
+def _child(job, share, conn):
     try:
-        conn.send(("ok", [_run_chunk(i0, i1) for i0, i1 in share]))
+        conn.send(("ok", [_run_chunk(job, i0, i1) for i0, i1 in share]))
     except BaseException as exc:            # noqa: BLE001 - re-raised in the parent
         try:
             conn.send(("error", exc))
@@ -1128,5 +1221,11 @@ def _child(share, conn):
 
 
 def _fork_ok() -> bool:
+    """Fork workers only where the OS can, and only from the main thread: forking while
+    other threads run (a Dask worker's, a second sweep's) can copy a lock they hold into
+    the child, which then waits for it forever.  Elsewhere the workers are threads."""
     import multiprocessing as mp
-    return "fork" in mp.get_all_start_methods()
+    import threading
+
+    return ("fork" in mp.get_all_start_methods()
+            and threading.current_thread() is threading.main_thread())

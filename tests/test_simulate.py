@@ -229,3 +229,52 @@ def test_nonlinear_path_has_named_outputs_and_skips_collinear_knots(qc):
     for col in ("tyre_force", "suspension_deflection"):
         err = np.max(np.abs(lin[col] - non[col])) / np.max(np.abs(lin[col]))
         assert err < 1e-6, (col, err)
+
+
+# --------------------------------------------------------------------------------------------
+# issue 17: no silent wrong result from the arguments
+
+def test_a_time_step_that_misses_the_fastest_mode_warns(qc):
+    """dt = 1 s on a car with an 11.9 Hz wheel hop gives 3 samples and a peak 70× too
+    small: it warns, with the dt that resolves the mode; dt at the limit does not."""
+    road = bl.roads.wheel_inputs(qc, profile=bl.roads.half_sine(0.08, 0.5, x0=2.0),
+                                 speed=bl.kmh(20), t_end=3.0)
+    with pytest.warns(bl.TimeStepWarning, match=r"quarter car: dt = 1 s does not resolve "
+                                                r"the fastest mode \(11.9 Hz, mostly z_u\): "
+                                                r"0.084 samples per period.*aliased.*Use dt "
+                                                r"<= 0.0084 s") as rec:
+        bl.simulate(qc, road, t_end=3.0, dt=1.0, check_tyres=False)
+    assert rec[0].filename == __file__
+    f_max = qc.fastest_mode()[0]
+    assert f_max == pytest.approx(qc.natural_frequencies_hz().max(), rel=1e-12)
+    with pytest.warns(bl.TimeStepWarning, match="6.7 samples per period"):
+        simulate_reference(qc, road, t_end=3.0, dt=0.0125, check_tyres=False)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        bl.simulate(qc, road, t_end=3.0, dt=0.001, check_tyres=False)
+        bl.simulate(qc, road, t_end=3.0, dt=0.008, check_tyres=False)   # 10.5 per period
+
+
+def test_bad_initial_states_and_output_names_are_clear(qc):
+    road = pd.DataFrame({"r": [0.0, 0.0]}, index=[0.0, 1.0])
+    with pytest.raises(ValueError, match=r"x0 contains NaN or inf \(at \['z_s'\]\)"):
+        bl.simulate(qc, road, t_end=1.0, x0=[np.nan, 0, 0, 0])
+    with pytest.raises(ValueError, match=r"x0 contains NaN or inf \(at \['z_u_dot'\]\)"):
+        simulate_reference(qc, road, t_end=1.0, x0=[0, 0, 0, np.inf])
+    with pytest.raises(ValueError, match=r"x0 must hold the 2n = 4 initial values \[q, q̇\] "
+                                         r"in the order \['z_s', 'z_u', 'z_s_dot', 'z_u_dot'\]"
+                                         r"; got 3 value"):
+        bl.simulate(qc, road, t_end=1.0, x0=[0.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match=r"shape \(2, 2\)"):
+        bl.simulate(qc, road, t_end=1.0, x0=np.zeros((2, 2)))
+    with pytest.raises(TypeError, match="x0 must be numbers"):
+        bl.simulate(qc, road, t_end=1.0, x0=["a", 0, 0, 0])
+    # one name is one column (not the letters 'z', '_', 's')
+    assert list(bl.simulate(qc, road, t_end=1.0, outputs="z_s").columns) == ["z_s"]
+    assert list(simulate_reference(qc, road, t_end=1.0, outputs="z_s").columns) == ["z_s"]
+    with pytest.raises(TypeError, match="column names"):
+        bl.simulate(qc, road, t_end=1.0, outputs=[0])
+    at = bl.models.atepor_2020
+    nl = at.build(bl.load_params("atepor_2020"))
+    with pytest.raises(ValueError, match="x0 must hold the 2n = 4"):
+        bl.simulate(nl, road.rename(columns={"r": "y"}), t_end=1.0, x0=[0.0])

@@ -7,6 +7,7 @@ assertions here: the speed is measured by ``benchmarks/simulate.py``.
 """
 import importlib
 import os
+import re
 import warnings
 
 import numpy as np
@@ -464,7 +465,7 @@ def test_an_error_in_a_worker_process_reaches_the_caller(car):
     cases = pd.DataFrame({"speed": np.linspace(5, 10, 8)})
 
     def fails_late(y, t):                     # only the second half runs in the child
-        if y.shape[0] and SW._JOB is not None and os.getpid() != parent:
+        if y.shape[0] and os.getpid() != parent:
             raise RuntimeError("reducer failed in the child")
         return y.max(axis=1)
     parent = os.getpid()
@@ -549,3 +550,125 @@ def test_a_w_reducer_equals_comfort_rms(qc):
     one = bl.simulate(qc, knots, t_end=5.0, outputs=["z_s_ddot"])["z_s_ddot"]
     assert res.loc[0, "z_s_ddot_a_w"] == pytest.approx(bl.comfort.rms(one, weighting="Wk"),
                                                        rel=1e-9)
+
+
+# --------------------------------------------------------------------------------------------
+# issue 17: no shared state between calls, our own messages for bad arguments
+
+def test_two_different_sweeps_in_four_threads_equal_their_serial_results(qc):
+    """Each sweep holds its own job (the Dask recipe runs sweeps in worker threads): two
+    different models, layouts and outputs, four threads at once, each equal to its serial
+    run — including a sweep that itself runs its chunks on two threads."""
+    import threading
+
+    vd = bl.models.viet_dung_2025
+    car8 = vd.build(bl.load_params("viet_dung_2025"))
+    prof = vd.road_profiles("semi-sine")
+    hump = bl.roads.half_sine(0.08, 0.5, x0=2.0)
+    speeds = bl.kmh(np.linspace(10, 50, 24))
+    runs = {
+        "car": lambda w: bl.sweep(car8, {"speed": speeds}, outputs=["Z_ddot", "Z_a_ddot"],
+                                  t_end=4.0, left=prof["left"], right=prof["right"], chunk=8,
+                                  workers=w),
+        "quarter car": lambda w: bl.sweep(qc, {"speed": speeds[::-1]}, outputs="z_s_ddot",
+                                          reducer=["peak", "rms"], t_end=3.0, profile=hump,
+                                          chunk=8, workers=w),
+    }
+    with pytest.warns(bl.WheelLiftWarning):      # (both layouts lift wheels)
+        serial = {k: f(1) for k, f in runs.items()}
+    got, errors = {}, []
+
+    def go(i):
+        key = ("car", "quarter car")[i % 2]
+        try:
+            got[i] = (key, runs[key](2 if i >= 2 else 1))
+        except Exception as e:                     # noqa: BLE001 - reported below
+            errors.append(e)
+    threads = [threading.Thread(target=go, args=(i,)) for i in range(4)]
+    with warnings.catch_warnings():              # (the warnings module is not thread-safe)
+        warnings.simplefilter("ignore", bl.WheelLiftWarning)
+        for th in threads:
+            th.start()
+        for th in threads:
+            th.join()
+    assert not errors, errors
+    assert len(got) == 4
+    for key, res in got.values():
+        pd.testing.assert_frame_equal(res, serial[key], rtol=1e-12, atol=0)
+
+
+def test_sweep_forks_only_from_the_main_thread(monkeypatch):
+    import threading
+
+    seen = []
+    t = threading.Thread(target=lambda: seen.append(SW._fork_ok()))
+    t.start()
+    t.join()
+    assert seen == [False]
+
+
+def test_changing_a_profile_after_a_sweep_changes_the_next_sweep(qc):
+    """The knot template is cached by the profile's components, not the Profile object."""
+    prof = bl.roads.half_sine(0.05, 1.0, x0=0.5)
+    kw = dict(outputs=["z_s"], reducer="rms", t_end=3.0, check_tyres=False)
+    one = bl.sweep(qc, {"speed": [5.0]}, profile=prof, **kw)["z_s_rms"].iloc[0]
+    prof.components.extend(bl.roads.rectangle(0.05, 0.5, x0=5.0).components)
+    two = bl.sweep(qc, {"speed": [5.0]}, profile=prof, **kw)["z_s_rms"].iloc[0]
+    fresh = bl.sweep(qc, {"speed": [5.0]}, profile=bl.roads.Profile(list(prof.components)),
+                     **kw)
+    assert two == fresh["z_s_rms"].iloc[0] and abs(two / one - 1) > 0.1
+
+
+def test_sweep_argument_errors_are_ours(qc):
+    hump = bl.roads.half_sine(0.05, 1.0, x0=0.5)
+    kw = dict(t_end=1.0, profile=hump)
+    cases = {"speed": [5.0, 6.0]}
+    # one name is one output, not its letters
+    res = bl.sweep(qc, cases, outputs="z_s", check_tyres=False, **kw)
+    assert list(res.columns) == ["speed", "z_s_peak"]
+    with pytest.raises(ValueError, match=r"reducer 'bad' returned shape \(2, 1001\) for 2 "
+                                         r"runs.*one value per run"):
+        bl.sweep(qc, cases, outputs=["z_s"], reducer={"bad": lambda y, t: y}, **kw)
+    with pytest.raises(ValueError, match=r"returned shape \(\)"):
+        bl.sweep(qc, cases, outputs=["z_s"], reducer={"bad": lambda y, t: 1.0}, **kw)
+    with pytest.raises(TypeError, match="returned str, not numbers"):
+        bl.sweep(qc, cases, outputs=["z_s"], reducer={"bad": lambda y, t: "x"}, **kw)
+    with pytest.raises(ValueError, match=r"x0 must hold the 2n = 4 initial values"):
+        bl.sweep(qc, cases, outputs=["z_s"], x0=[0.0, 0.0, 0.0], **kw)
+    with pytest.raises(ValueError, match="x0 contains NaN"):
+        bl.sweep(qc, cases, outputs=["z_s"], x0=[np.nan, 0.0, 0.0, 0.0], **kw)
+    with pytest.raises(TypeError, match="column names"):
+        bl.sweep(qc, cases, outputs=[1, 2], **kw)
+
+
+def test_sweep_warns_when_dt_misses_the_fastest_mode(qc):
+    hump = bl.roads.half_sine(0.05, 1.0, x0=0.5)
+    with pytest.warns(bl.TimeStepWarning, match=r"11.9 Hz, mostly z_u.*dt <= 0.0084 s"):
+        bl.sweep(qc, {"speed": [5.0]}, outputs=["z_s"], t_end=2.0, dt=0.02, profile=hump,
+                 check_tyres=False)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        bl.sweep(qc, {"speed": [5.0]}, outputs=["z_s"], t_end=2.0, dt=0.005, profile=hump,
+                 check_tyres=False)
+
+
+def test_parameter_sweeps_check_every_set(qc):
+    """What from_system checks for one parameter set, a parameter sweep checks for all of
+    them before any work: one warning per implausible parameter (counting the sets), a
+    singular set named by its case, and dt against the stiffest set's fastest mode."""
+    system = bl.models.quarter_car.system()
+    hump = bl.roads.half_sine(0.05, 1.0, x0=0.5)
+    kw = dict(outputs=["z_s"], t_end=1.0, profile=hump, system=system, check_tyres=False)
+    with pytest.warns(bl.PlausibilityWarning) as rec:
+        bl.sweep(qc, {"speed": 5.0, "m_s": [400.0, 4e5, 3e5]}, **kw)   # speed broadcast
+    text = [str(w.message) for w in rec]
+    assert len(text) == 2
+    assert re.search(r"'m_s' is, in 2 of 3 parameter sets \(e.g. 4e\+05 kg\), above 1e\+05 "
+                     r"kg.*in g instead of kg", text[0])
+    assert re.search(r"in 2 of 3 parameter sets \(e.g. case 1\) a natural frequency 0.0354 "
+                     r"Hz \(mostly z_s\) is below", text[1])
+    with pytest.raises(bl.ParameterError, match=r"case 1: the stiffness matrix K is singular"
+                                                r".*k_s = 0"):
+        bl.sweep(qc, {"speed": 5.0, "k_s": [2e4, 0.0]}, **kw)
+    with pytest.warns(bl.TimeStepWarning, match="dt = 0.005 s"):
+        bl.sweep(qc, {"speed": 5.0, "k_t": [2e5, 2e6]}, dt=0.005, **kw)
