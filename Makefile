@@ -30,8 +30,10 @@ reproduce: $(STAMP)
 test: $(STAMP)
 	$(BIN)/python -m pytest
 
+# both benchmarks run; the target fails if either misses a target
 benchmark: $(STAMP)
-	$(BIN)/python benchmarks/simulate.py
+	$(BIN)/python benchmarks/simulate.py; s=$$?; \
+	  $(BIN)/python benchmarks/read_recording.py; r=$$?; test $$s -eq 0 && test $$r -eq 0
 
 lab: $(STAMP)
 	$(BIN)/jupyter lab --ip=127.0.0.1 --no-browser --notebook-dir=notebooks

@@ -36,6 +36,7 @@ recording in ``data/measured`` with its sidecar fields).  Nothing here writes fi
 """
 from __future__ import annotations
 
+import codecs
 import io
 import json
 import math
@@ -46,6 +47,8 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+
+from .plausibility import warn_outside
 
 #: standard gravity (m/s²), used to convert readings in g
 G0 = 9.80665
@@ -73,10 +76,18 @@ ACC_UNITS = {"m/s^2": 1.0, "m/s2": 1.0, "m/s²": 1.0, "m s^-2": 1.0, "m*s^-2": 1
 SPEED_UNITS = {"m/s": 1.0, "km/h": 1 / 3.6}
 
 _NAN_WORDS = {"", "nan", "null", "none", "-", "n/a"}
+#: the same words as the fast parser's tokens (it compares case-sensitively)
+_NAN_TOKENS = sorted({v for w in _NAN_WORDS for v in (w, w.upper(), w.capitalize())}
+                     | {"NaN", "N/A"})
 
 
 class FormatError(ValueError):
     """The file is not a recording in any supported format, or its content is invalid."""
+
+
+class RecordingWarning(UserWarning):
+    """Something in a recording file was repaired while reading it (e.g. a truncated last
+    row was dropped); the message says what."""
 
 
 def repo_root() -> Path:
@@ -515,7 +526,7 @@ def read(path, channel: str | None = None, sidecar=True) -> Recording:
     p = _resolve(path)
     meta = _load_sidecar(p) if sidecar else {}
     raw = p.read_bytes()
-    if not raw.strip():
+    if not raw or raw.isspace():
         raise FormatError(f"{p.name}: the file is empty")
     if raw[:4] == b"PK\x03\x04":
         data, fmeta, fmt, grav = _read_phyphox_zip(p, raw)
@@ -553,25 +564,86 @@ def sidecar_path(path) -> Path:
 def _load_sidecar(p: Path) -> dict:
     sc = sidecar_path(p)
     if sc.exists() and sc != p:
-        try:
-            return json.loads(sc.read_text(encoding="utf-8"))
-        except json.JSONDecodeError as e:
-            raise FormatError(f"sidecar {sc.name} is not valid JSON: {e}") from None
+        return load_sidecar(sc)
     return {}
 
 
-def _decode(raw: bytes, p: Path) -> str:
-    for enc in ("utf-8-sig", "utf-16"):
-        try:
-            text = raw.decode(enc)
-            if "\x00" not in text:
-                return text
-        except UnicodeDecodeError:
-            pass
+#: sidecar fields bumplib reads, and the JSON types they must have (others are kept as
+#: given); see data/measured/README.md
+SIDECAR_TYPES = {
+    "source": (str,), "paper": (str,), "scenario": (str,), "format": (str,),
+    "channel": (str,), "placement": (str,), "licence": (str,), "file": (str,),
+    "gravity_included": (bool,), "forward_axis": (str, list),
+    "speed_kmh": (int, float, type(None)), "sample_rate_hz": (int, float, type(None)),
+    "seed": (int, type(None)), "channels": (list,), "placements": (dict,), "bump": (dict,),
+}
+_JSON_NAMES = {str: "a string", bool: "true/false", list: "a list", dict: "an object {...}",
+               int: "a number", float: "a number", type(None): "null"}
+
+
+def load_sidecar(path) -> dict:
+    """The JSON sidecar of a recording as a dict, its types checked (FormatError naming
+    the field otherwise): it must be one JSON object, and the fields bumplib uses
+    (:data:`SIDECAR_TYPES`) must have their types."""
+    sc = Path(path)
     try:
-        return raw.decode("latin-1")
-    except UnicodeDecodeError:  # pragma: no cover - latin-1 decodes everything
-        raise FormatError(f"{p.name}: not a text file")
+        meta = json.loads(sc.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as e:
+        raise FormatError(f"sidecar {sc.name} is not valid JSON: {e}") from None
+    except UnicodeDecodeError as e:
+        raise FormatError(f"sidecar {sc.name} is not UTF-8 text ({e.reason} at byte "
+                          f"{e.start}); save it as UTF-8") from None
+    if not isinstance(meta, dict):
+        raise FormatError(f"sidecar {sc.name} holds {_JSON_NAMES.get(type(meta), 'a value')}"
+                          ', but a sidecar is one JSON object: {"source": "measured", '
+                          '"speed_kmh": 20, ...} (see data/measured/README.md)')
+    for key, types in SIDECAR_TYPES.items():
+        if key not in meta:
+            continue
+        v = meta[key]
+        ok = isinstance(v, types) and not (isinstance(v, bool) and bool not in types)
+        if ok and key == "channels":
+            ok = all(isinstance(c, str) for c in v)
+        if ok and key == "forward_axis" and isinstance(v, list):
+            ok = len(v) == 3 and all(isinstance(c, (int, float)) and not isinstance(c, bool)
+                                     for c in v)
+        if not ok:
+            want = " or ".join(dict.fromkeys(_JSON_NAMES[t] for t in types))
+            if key == "channels":
+                want = "a list of strings"
+            elif key == "forward_axis":
+                want = 'a phone axis such as "+y" or a list of 3 numbers'
+            raise FormatError(f"sidecar {sc.name}: {key!r} must be {want}, got {v!r}")
+    return meta
+
+
+def _decode(raw: bytes, p: Path) -> str:
+    """The text of a recording file.
+
+    UTF-16 only when the file starts with its byte-order mark (guessing UTF-16 from an
+    even length would turn a Latin-1 file into garbage); otherwise UTF-8 (with or without
+    its BOM), else Windows-1252 (what Excel and older apps write on Windows), else
+    Latin-1 (which decodes any bytes).  NUL characters left in the text mean UTF-16
+    without a BOM, or not text at all: FormatError.
+    """
+    if raw.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE)):
+        try:
+            text = raw.decode("utf-16")
+        except UnicodeDecodeError as e:
+            raise FormatError(f"{p.name}: starts with a UTF-16 byte-order mark but is not "
+                              f"UTF-16 ({e.reason} at byte {e.start})") from None
+    else:
+        for enc in ("utf-8-sig", "cp1252", "latin-1"):
+            try:
+                text = raw.decode(enc)
+                break
+            except UnicodeDecodeError:
+                continue
+    if "\x00" in text:
+        raise FormatError(f"{p.name}: the text contains NUL characters: it is UTF-16 without "
+                          "a byte-order mark, or not a text file. Save it as UTF-8 (or UTF-16 "
+                          "with a BOM)")
+    return text
 
 
 def _split_header(line: str, sep: str) -> list[str]:
@@ -595,17 +667,15 @@ def _format_list() -> str:
 
 
 def _read_text(text: str, name: str, channel, sidecar_meta):
-    lines = text.splitlines()
-    lines = [ln for ln in lines if ln.strip()]
-    if not lines:
+    header, body, header_line = _header_and_body(text)
+    if header is None:
         raise FormatError(f"{name}: the file is empty")
-    header = lines[0]
     sep = _sniff_sep(header)
     cols = _split_header(header, sep)
-    body = lines[1:]
-    if not body:
+    body = _drop_truncated_last_row(body, sep, cols, name, header_line)
+    if not body or body.isspace():
         raise FormatError(f"{name}: only a header line, no samples")
-    table = _parse_body(body, sep, cols, name)
+    table = _parse_body(body, sep, cols, name, header_line)
     fmt = detect_format(cols)
     reader = {"phyphox": _phyphox, "sensorlog": _sensorlog, "sensor-logger": _sensor_logger,
               "physics-toolbox": _physics_toolbox, "generic": _generic}[fmt]
@@ -617,6 +687,100 @@ def _read_text(text: str, name: str, channel, sidecar_meta):
         data, meta, grav = reader(table, name)
     _check_time(data.index.to_numpy(), name)
     return data, meta, fmt, grav
+
+
+def _header_and_body(text: str):
+    """(first non-blank line, the text after it, its line number), without splitting the
+    whole text into lines (a long recording has millions)."""
+    pos, line = 0, 1
+    while pos < len(text):
+        end = text.find("\n", pos)
+        end = len(text) if end < 0 else end
+        if text[pos:end].strip():
+            return text[pos:end].rstrip("\r"), text[end + 1:], line
+        pos, line = end + 1, line + 1
+    return None, "", line
+
+
+def _drop_truncated_last_row(body: str, sep: str, cols, name: str, header_line: int) -> str:
+    """The body without its last row if that row is cut short (fewer fields than the
+    header, or an empty last field in a file that does not end with a line break): what a
+    recording interrupted while being written or copied ends with.  Warns
+    (:class:`RecordingWarning`) when it drops one.  A row cut inside its last number
+    cannot be told from a complete one and is kept."""
+    end = len(body)
+    while end and body[end - 1] in " \t\r\n":     # (no copy of a long text)
+        end -= 1
+    if not end:
+        return body
+    start = body.rfind("\n", 0, end) + 1
+    last = body[start:end]
+    fields = _split_header(last, sep)
+    n = len(cols)
+    unfinished = not body.endswith(("\n", "\r"))
+    if len(fields) < n or (unfinished and len(fields) == n and fields[-1] == ""):
+        line = header_line + body.count("\n", 0, start) + 1
+        what = (f"has {len(fields)} of {n} fields" if len(fields) < n else
+                "ends in an empty field without a line break")
+        warn_outside(f"{name}: the last row (line {line}, {last[:60]!r}) {what}: the file "
+                     "looks truncated (a recording cut off while being written or copied); "
+                     "that row was dropped", RecordingWarning)
+        return body[:start]
+    return body
+
+
+def _parse_body(body: str, sep: str, cols, name: str, header_line: int = 1) -> pd.DataFrame:
+    """Rows -> DataFrame, one column per header field (validated later per column).
+
+    Fast path: pandas' C parser on the whole text; comma-separated numbers come out as
+    floats (what ``_numeric`` would make of their text, to the bit), anything else as
+    text.  Every row must have the header's fields: a short row inside the file is an
+    error that names its line.  Quoted fields, short rows and blank lines with spaces take
+    the careful line-by-line path.
+    """
+    table = None
+    if '"' not in body:
+        try:
+            table = pd.read_csv(io.BytesIO(body.encode("utf-8")), sep=sep, header=None,
+                                engine="c", encoding="utf-8",
+                                dtype=None if sep == "," else str, na_values=_NAN_TOKENS,
+                                keep_default_na=False, skipinitialspace=True,
+                                skip_blank_lines=True, low_memory=False)
+        except (pd.errors.ParserError, pd.errors.EmptyDataError, ValueError):
+            table = None
+        if table is not None and body.count(sep) != len(table) * (table.shape[1] - 1):
+            table = None            # a row with fewer fields (or a blank line of spaces)
+    if table is None:
+        table = _parse_lines(body, sep, name, header_line)
+    if table.shape[1] != len(cols):
+        # trailing separators (Physics Toolbox) give an extra empty column
+        extra = table.iloc[:, len(cols):]
+        empty = extra.isna() | (extra.astype(str).apply(lambda c: c.str.strip()) == "")
+        if table.shape[1] > len(cols) and empty.all().all():
+            table = table.iloc[:, :len(cols)]
+        else:
+            raise FormatError(f"{name}: rows have {table.shape[1]} fields but the header has "
+                              f"{len(cols)}")
+    table.columns = cols
+    table.attrs["sep"] = sep
+    return table
+
+
+def _parse_lines(body: str, sep: str, name: str, header_line: int) -> pd.DataFrame:
+    """The careful path of :func:`_parse_body`: blank lines dropped, every row checked."""
+    import csv
+
+    numbered = [(i, ln) for i, ln in enumerate(body.splitlines(), header_line + 1)
+                if ln.strip()]
+    rows = list(csv.reader((ln for _, ln in numbered), delimiter=sep, quotechar='"',
+                           skipinitialspace=True))
+    width = len(rows[0]) if rows else 0
+    for (i, ln), row in zip(numbered, rows):
+        if len(row) != width:
+            raise FormatError(f"{name}: line {i} has {len(row)} fields, the first data row "
+                              f"{width} ({ln[:60]!r}); every row needs one value per column "
+                              "(an empty field for a missing value)")
+    return pd.DataFrame(rows, dtype=str) if rows else pd.DataFrame()
 
 
 def detect_format(columns) -> str:
@@ -642,50 +806,35 @@ def detect_format(columns) -> str:
                       + _format_list())
 
 
-def _parse_body(body, sep, cols, name) -> pd.DataFrame:
-    """Rows as strings -> DataFrame of str (validated later per column)."""
-    buf = io.StringIO("\n".join(body))
-    try:
-        df = pd.read_csv(buf, sep=sep, header=None, dtype=str, quotechar='"',
-                         keep_default_na=False, skipinitialspace=True, engine="python")
-    except Exception as e:  # pandas ParserError etc.
-        raise FormatError(f"{name}: cannot split the rows by {sep!r}: {e}") from None
-    if df.shape[1] != len(cols):
-        # trailing separators (Physics Toolbox) give an extra empty column
-        extra = df.iloc[:, len(cols):]
-        if df.shape[1] > len(cols) and (extra.apply(lambda s: s.str.strip()) == "").all().all():
-            df = df.iloc[:, :len(cols)]
-        else:
-            raise FormatError(f"{name}: rows have {df.shape[1]} fields but the header has "
-                              f"{len(cols)}")
-    df.columns = cols
-    df.attrs["sep"] = sep
-    return df
-
-
 def _numeric(table: pd.DataFrame, col: str, name: str) -> np.ndarray:
     """Column of strings -> float array; NaN words allowed; decimal comma handled when the
-    separator is not a comma; mixed decimal separators and non-numbers are errors."""
-    s = table[col].astype(str).str.strip().str.strip('"')
+    separator is not a comma; mixed decimal separators and non-numbers are errors.
+    Columns the fast parser already read as numbers are returned as they are."""
+    column = table[col]
+    if column.dtype.kind in "fiu":
+        return column.to_numpy(float)
+    text = column.astype(str).to_numpy(dtype=object)
+    joined = "\n".join(text)                      # one pass over the text, not one per value
+    if re.search(r'^[ \t\r"]|[ \t\r"]$', joined, flags=re.MULTILINE):
+        text = np.array([v.strip().strip('"') for v in text], dtype=object)
+        joined = "\n".join(text)
     sep = table.attrs.get("sep", ",")
     if sep != ",":
-        has_comma = s.str.contains(",", regex=False)
-        has_point = s.str.contains(r"\d\.\d|^\.\d|\d\.$|\.\d*[eE]", regex=True)
         table.attrs.setdefault("decimal", set())
-        if has_comma.any():
+        if "," in joined:
             table.attrs["decimal"].add(",")
-        if has_point.any():
+        if re.search(r"\d\.\d|^\.\d|\d\.$|\.\d*[eE]", joined, flags=re.MULTILINE):
             table.attrs["decimal"].add(".")
         if table.attrs["decimal"] == {",", "."}:
             raise FormatError(f"{name}: mixed decimal separators (both '.' and ',' appear in "
                               f"numbers, e.g. column {col!r}); re-export with one locale")
-        s = s.str.replace(",", ".", regex=False)
-    vals = pd.to_numeric(s, errors="coerce").to_numpy(float)
-    bad = np.isnan(vals) & ~s.str.lower().isin(_NAN_WORDS).to_numpy()
-    if bad.any():
-        i = int(np.flatnonzero(bad)[0])
-        raise FormatError(f"{name}: non-numeric value {s.iloc[i]!r} in column {col!r} at data "
-                          f"row {i + 1} (line {i + 2})")
+        if "," in joined:
+            text = np.array(joined.replace(",", ".").split("\n"), dtype=object)
+    vals = pd.to_numeric(pd.Series(text), errors="coerce").to_numpy(float)
+    for i in np.flatnonzero(np.isnan(vals)):         # NaN words are allowed, nothing else
+        if text[i].lower() not in _NAN_WORDS:
+            raise FormatError(f"{name}: non-numeric value {text[i]!r} in column {col!r} at "
+                              f"data row {i + 1} (line {i + 2})")
     return vals
 
 
@@ -1003,7 +1152,7 @@ def catalog(directory=None) -> pd.DataFrame:
     rows = []
     for sc in sorted(d.glob("*.json")):
         stem = sc.name.split(".")[0]
-        meta = json.loads(sc.read_text(encoding="utf-8"))
+        meta = load_sidecar(sc)
         files = sorted(f for f in d.iterdir()
                        if f.name.split(".")[0] == stem and f.suffix != ".json")
         for f in files:

@@ -302,3 +302,123 @@ def test_overlay_legend_says_synthetic():
     assert any("synthetic" in t for t in texts) and "model" in texts
     assert axes.shape == (3, 2)
     plt.close(fig)
+
+
+# ---- issue 17: decoding, truncated rows, sidecar types, the fast parser --------------------
+GENERIC = "t [s],ax [m/s^2],ay [m/s^2],az [m/s^2],Bemerkung\n"
+
+
+def generic_rows(n, note="Straße é"):
+    return "".join(f"{0.01 * k:.2f},0.1,{0.2 + 0.01 * k:.2f},9.8,{note}\n" for k in range(n))
+
+
+@pytest.mark.parametrize("encoding", ["latin-1", "cp1252", "utf-8", "utf-8-sig", "utf-16"])
+@pytest.mark.parametrize("n", [10, 11])
+def test_text_encodings_of_odd_and_even_length(tmp_path, encoding, n):
+    """UTF-16 only with its byte-order mark: a Latin-1 file of even length used to be read
+    as UTF-16 garbage ('the header has no separator'), one byte more read fine."""
+    note = "Messfahrt “A” – 20 km/h" if encoding == "cp1252" else "Straße é"
+    raw = (GENERIC + generic_rows(n, note)).encode(encoding)
+    pads = (b"", b" ") if encoding != "utf-16" else (b"", " ".encode("utf-16-le"))
+    for extra in pads:                           # one file of each parity (UTF-16: even)
+        p = tmp_path / f"rec_{len(raw + extra) % 2}.csv"
+        p.write_bytes(raw + extra)
+        rec = ms.read(p)
+        assert rec.data.shape == (n, 3) and rec.format == "generic"
+        np.testing.assert_allclose(rec.data["ay"].to_numpy(), 0.2 + 0.01 * np.arange(n))
+
+
+def test_utf16_without_a_byte_order_mark_is_refused(tmp_path):
+    p = tmp_path / "rec.csv"
+    p.write_bytes((GENERIC + generic_rows(5)).encode("utf-16-le"))
+    with pytest.raises(ms.FormatError, match="UTF-16 without a byte-order mark"):
+        ms.read(p)
+    for bad in (b"t\x00 \xd8", (GENERIC + generic_rows(5)).encode("utf-16-le") + b"\n"):
+        p.write_bytes(b"\xff\xfe" + bad)          # BOM, then a lone surrogate / odd length
+        with pytest.raises(ms.FormatError, match="byte-order mark but is not UTF-16"):
+            ms.read(p)
+
+
+@pytest.mark.parametrize("tail, what", [
+    ("0.10,0.1,0.", "has 3 of 4 fields"),                   # cut inside the row
+    ("0.10,0.1,0.2,", "ends in an empty field without a line break"),
+    ("0.10,0.1,0.2\n\n", "has 3 of 4 fields"),              # a short row, then blank lines
+])
+def test_a_truncated_last_row_is_dropped_with_a_warning(tmp_path, tail, what):
+    """It used to come back as a row of NaN, silently."""
+    p = tmp_path / "rec.csv"
+    body = "".join(f"{0.01 * k:.2f},0.1,0.2,9.8\n" for k in range(10))
+    p.write_text("t [s],ax [m/s^2],ay [m/s^2],az [m/s^2]\n" + body + tail)
+    with pytest.warns(ms.RecordingWarning, match=rf"rec.csv: the last row \(line 12, "
+                                                 rf"'0.10,0.1,0.*'\) {what}: the file looks "
+                                                 "truncated.*dropped") as rec:
+        r = ms.read(p)
+    assert rec[0].filename == __file__
+    assert len(r.data) == 10 and np.isfinite(r.data.to_numpy()).all()
+
+
+def test_complete_files_keep_their_last_row(tmp_path):
+    """A missing value written as an empty field, and a file without a final line break,
+    are complete: no row is dropped, no warning."""
+    import warnings
+
+    p = tmp_path / "rec.csv"
+    head = "t [s],ax [m/s^2],ay [m/s^2],az [m/s^2]\n"
+    body = "".join(f"{0.01 * k:.2f},0.1,0.2,9.8\n" for k in range(10))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for last in ("0.10,0.1,0.2,\n", "0.10,0.1,0.2,9.8"):
+            p.write_text(head + body + last)
+            d = ms.read(p).data
+            assert len(d) == 11 and d["ax"].iloc[-1] == 0.1
+
+
+def test_a_short_row_inside_the_file_names_its_line(tmp_path):
+    p = tmp_path / "rec.csv"
+    rows = [f"{0.01 * k:.2f},0.1,0.2,9.8" for k in range(10)]
+    rows[4] = "0.04,0.1,0.2"
+    p.write_text("t [s],ax [m/s^2],ay [m/s^2],az [m/s^2]\n" + "\n".join(rows) + "\n")
+    with pytest.raises(ms.FormatError, match=r"line 6 has 3 fields, the first data row 4"):
+        ms.read(p)
+
+
+def test_fast_and_careful_parsers_agree(tmp_path):
+    """Quoted fields take the line-by-line path: same numbers as the C parser's."""
+    rng = np.random.default_rng(3)
+    vals = rng.normal(0, 3, (200, 3))
+    plain = "".join(f"{0.01 * k:.2f},{a:.9g},{b:.9g},{c:.9g}\n" for k, (a, b, c) in
+                    enumerate(vals))
+    quoted = "".join(f'"{0.01 * k:.2f}","{a:.9g}",{b:.9g},{c:.9g}\n' for k, (a, b, c) in
+                     enumerate(vals))
+    head = "t [s],ax [m/s^2],ay [m/s^2],az [m/s^2]\n"
+    (tmp_path / "a.csv").write_text(head + plain)
+    (tmp_path / "b.csv").write_text(head + quoted)
+    a, b = ms.read(tmp_path / "a.csv").data, ms.read(tmp_path / "b.csv").data
+    pd.testing.assert_frame_equal(a, b, check_exact=True)
+    np.testing.assert_array_equal(a.to_numpy(), np.array(
+        [[float(f"{a_:.9g}"), float(f"{b_:.9g}"), float(f"{c_:.9g}")] for a_, b_, c_ in vals]))
+
+
+@pytest.mark.parametrize("sidecar, match", [
+    ("[1, 2]", r"holds a list, but a sidecar is one JSON object"),
+    ('"measured"', r"holds a string"),
+    ('{"gravity_included": "yes"}', r"'gravity_included' must be true/false, got 'yes'"),
+    ('{"speed_kmh": "20"}', r"'speed_kmh' must be a number or null, got '20'"),
+    ('{"channels": ["a", 1]}', r"'channels' must be a list of strings"),
+    ('{"forward_axis": 1}', r"'forward_axis' must be a phone axis"),
+    ('{"bump": [0.1, 2.0]}', r"'bump' must be an object"),
+    ('{"speed_kmh": true}', r"'speed_kmh' must be a number"),
+])
+def test_sidecar_types_get_our_messages(tmp_path, sidecar, match):
+    (tmp_path / "rec.csv").write_text("t [s],ax [m/s^2],ay [m/s^2],az [m/s^2]\n0,1,2,3\n"
+                                      "0.01,1,2,3\n")
+    (tmp_path / "rec.json").write_text(sidecar)
+    with pytest.raises(ms.FormatError, match=match):
+        ms.read(tmp_path / "rec.csv")
+    with pytest.raises(ms.FormatError, match=match):
+        ms.catalog(tmp_path)
+
+
+def test_every_shipped_sidecar_has_the_right_types():
+    for sc in sorted(ms.data_dir().glob("*.json")):
+        assert isinstance(ms.load_sidecar(sc), dict)
