@@ -90,6 +90,11 @@ class SamplingError(ValueError):
     """The acceleration record cannot be weighted as given (grid, length, NaN, sample rate)."""
 
 
+class ShortRecordWarning(UserWarning):
+    """The record is shorter than one period of the lowest frequency its weighting
+    evaluates: the metric is then mostly the filter's start-up and depends on the length."""
+
+
 # --------------------------------------------------------------------------------------------
 # frequency weightings
 @dataclass(frozen=True)
@@ -407,6 +412,28 @@ def _check_fs(fs, w: Weighting, method, min_fs, label):
             f"that misses {fs / 2:.3g}-{w.band[1]:g} Hz, pass min_fs={fs:.6g}")
 
 
+def _check_length(n: int, fs: float, w: Weighting, label: str) -> None:
+    """Warn (:class:`ShortRecordWarning`) for a record shorter than one period of the
+    band's lowest frequency (2 s for Wk and Wd, 10 s for Wf).
+
+    A warning, not an error: the number is computed as the standard defines it and a short
+    record can be deliberate (one bump crossing cropped tightly), but it is dominated by the
+    weighting filter's start-up and changes with the record length, so it must not be read
+    as a comfort value without saying so.  (Three samples at 1 kHz gave 0.0009 m/s² of a
+    0.3 m/s² signal, silently.)
+    """
+    duration, need = n / fs, 1.0 / w.band[0]
+    if duration < need * (1 - 1e-9):
+        from .plausibility import warn_outside
+
+        warn_outside(
+            f"{label} lasts {duration:.3g} s ({n} samples), shorter than one period of the "
+            f"lowest frequency {w.name} evaluates ({w.band[0]:g} Hz: {need:g} s); the result "
+            "is mostly the filter's start-up and depends on the record length. Evaluate a "
+            f"record of at least {need:g} s (pad a transient with the rest before and after "
+            "it), or say that the value is for this short record", ShortRecordWarning)
+
+
 def weight(acc, name=None, method: str = "fft", min_fs: float | None = None):
     """Frequency-weighted acceleration a_w(t) (m/s²) of an unweighted acceleration.
 
@@ -431,6 +458,7 @@ def weight(acc, name=None, method: str = "fft", min_fs: float | None = None):
     fs = sample_rate(acc)
     x = _values(acc)
     _check_fs(fs, w, method, min_fs, _label(acc))
+    _check_length(x.size, fs, w, _label(acc))
     mean = float(np.mean(x))
     if abs(mean) > 0.5 * STANDARD_GRAVITY:
         warnings.warn(f"{_label(acc)} has a mean of {mean:.3g} m/s²: is gravity still in it? "
@@ -483,13 +511,14 @@ def running_rms(acc, tau: float = 1.0, method: str = "linear", weighting=None,
         return per
     if not (tau > 0 and math.isfinite(tau)):
         raise ValueError(f"tau must be a positive integration time in s, got {tau!r}")
-    aw, fs = _weighted(acc, weighting, filter_method, min_fs)
-    duration = aw.size / fs
-    if duration < tau * (1 - 1e-9):
+    fs = sample_rate(acc)
+    duration = len(acc) / fs
+    if duration < tau * (1 - 1e-9):           # (before weighting: one message, not two)
         raise SamplingError(f"{_label(acc)} lasts {duration:.4g} s, shorter than the running "
                             f"r.m.s. integration time tau = {tau:g} s; use a longer record "
                             "(pad with the quiet signal before/after the event) or a shorter "
                             "tau")
+    aw, fs = _weighted(acc, weighting, filter_method, min_fs)
     a2 = aw**2
     if method == "linear":
         n = max(1, int(round(tau * fs)))
@@ -725,7 +754,8 @@ def summary(signals, weighting=None, method: str = "fft", tau: float = 1.0,
     return out
 
 
-__all__ = ["AXIS_FACTORS", "COMFORT_BANDS", "SamplingError", "WEIGHTINGS", "Weighting",
+__all__ = ["AXIS_FACTORS", "COMFORT_BANDS", "SamplingError", "ShortRecordWarning",
+           "WEIGHTINGS", "Weighting",
            "axis_of", "bilinear_error", "comfort_labels", "comfort_reaction",
            "crest_factor", "default_weighting", "get_weighting", "jerk", "mtvv", "resample",
            "rms", "running_rms", "sample_rate", "summary", "total_value", "vdv", "weight",

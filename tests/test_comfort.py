@@ -454,3 +454,25 @@ def test_fft_filter_is_causal_and_matches_analog_impulse_response():
         num, den = np.polymul(num, b), np.polymul(den, a)
     _, y, _ = sg.lsim((num, den), x, t)
     assert np.max(np.abs(aw - y)) < 1e-3 * peak
+
+
+def test_a_record_shorter_than_the_weighting_band_warns():
+    """Three samples gave a weighted r.m.s. of 0.0009 m/s² for a 0.3 m/s² signal, silently
+    (issue 17): a record shorter than one period of the band's lowest frequency (2 s for
+    Wk and Wd, 10 s for Wf) warns; from that length on it does not."""
+    import warnings
+
+    three = pd.Series([0.1, -0.2, 0.3], index=[0.0, 0.001, 0.002], name="az")
+    with pytest.warns(comfort.ShortRecordWarning, match=r"'az' lasts 0.003 s \(3 samples\), "
+                                                        r"shorter than one period of the "
+                                                        r"lowest frequency Wk evaluates "
+                                                        r"\(0.5 Hz: 2 s\)") as rec:
+        comfort.rms(three, min_fs=1000.0)
+    assert rec[0].filename == __file__
+    with pytest.warns(comfort.ShortRecordWarning, match=r"Wf evaluates \(0.1 Hz: 10 s\)"):
+        comfort.vdv(sine(0.3, duration=5.0), weighting="Wf")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        comfort.rms(sine(2.0, duration=2.0))
+        comfort.rms(sine(0.3, duration=10.0), weighting="Wf")
+        comfort.rms(three, weighting=False)           # unweighted: just the r.m.s.
