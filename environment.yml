@@ -13,6 +13,7 @@ dependencies:
   - jupyterlab=4.5.11
   - nbval=0.11.0
   - pytest=8.4.2
+  - hypothesis=6.175.0
   - nbconvert=7.16.6
   - ipykernel=6.30.1
   - pip:
