@@ -321,7 +321,12 @@ class LinearModel:
 # from symbolic systems
 
 def _per_system(build):
-    """Cache ``build(system)`` per system object (lambdifying is the slow part of a build)."""
+    """Cache ``build(system)`` per system object (lambdifying is the slow part of a build).
+
+    Keyed by identity, which is content here: a :class:`~bumplib.lagrange.LagrangianSystem`
+    is frozen (its energies, coordinates and mappings cannot change after construction),
+    and the cache keeps each system alive, so its id is never reused.
+    """
     cache: dict[int, tuple] = {}
 
     @functools.wraps(build)

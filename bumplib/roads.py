@@ -78,6 +78,11 @@ class Placed:
     shape: Shape
     x0: float
 
+    def __post_init__(self):
+        if not math.isfinite(self.x0):          # a NaN position would hide the bump
+            raise ValueError(f"bump position x0 must be a finite road position in m, got "
+                             f"{self.x0!r}")
+
     @property
     def x1(self):
         return self.x0 + self.shape.length
@@ -384,6 +389,17 @@ class Roughness:
     x_start: float
     x_end: float
 
+    def __post_init__(self):
+        # read-only copies: a road cached by content must not change underneath (issue 17)
+        for key in ("n", "amplitude", "phase"):
+            a = np.array(getattr(self, key), dtype=float)
+            if not np.all(np.isfinite(a)):
+                raise ValueError(f"roughness {key} contains NaN or inf")
+            a.flags.writeable = False
+            object.__setattr__(self, key, a)
+        if not (math.isfinite(self.x_start) and math.isfinite(self.x_end)):
+            raise ValueError("roughness x_start and x_end must be finite positions in m")
+
     def _mask(self, x):
         return (x >= self.x_start) & (x <= self.x_end)
 
@@ -474,6 +490,12 @@ def wheel_tracks(model, left=None, right=None, profile=None):
     return out
 
 
+def _finite_geometry(x_start, lead_time, t_end=None):
+    for name, v in (("x_start", x_start), ("lead_time", lead_time), ("t_end", t_end)):
+        if v is not None and not math.isfinite(float(v)):
+            raise ValueError(f"{name} must be a finite number (m or s), got {v!r}")
+
+
 def wheel_inputs(model, left: Profile | None = None, right: Profile | None = None, *,
                  speed: float, t_end: float | None = None, dt: float = 1e-3,
                  profile: Profile | None = None, patch_length: float | None = None,
@@ -496,8 +518,9 @@ def wheel_inputs(model, left: Profile | None = None, right: Profile | None = Non
     ``attrs["speed"]`` in m/s.
     """
     V = check_speed(speed)
-    if dt <= 0:
-        raise ValueError(f"dt must be > 0 s, got {dt}")
+    if not (dt > 0 and math.isfinite(dt)):
+        raise ValueError(f"dt must be a positive time step in s, got {dt!r}")
+    _finite_geometry(x_start, lead_time, t_end)
     tracks = {name: (a, prof) for name, a, side, prof in wheel_tracks(model, left, right,
                                                                        profile)}
     if t_end is None:

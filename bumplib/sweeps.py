@@ -57,7 +57,7 @@ from typing import Callable, Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from .roads import Placed, Profile, check_speed, wheel_tracks
+from .roads import Placed, Profile, _finite_geometry, check_speed, wheel_tracks
 
 _simulate = importlib.import_module("bumplib.simulate")   # bl.simulate is the function
 GridRoad, ScanPlan, scan_outputs = (_simulate.GridRoad, _simulate.ScanPlan,
@@ -309,6 +309,7 @@ def road_batch(model, left: Profile | None = None, right: Profile | None = None,
     Returns a :class:`bumplib.simulate.GridRoad` (``road.s`` (B, N+1, m) on demand).
     """
     n_steps = _simulate._grid(t_end, dt)
+    _finite_geometry(x_start, lead_time)
     V = np.atleast_1d(np.asarray(speed, float))
     B = V.size
     for v in V:

@@ -115,3 +115,25 @@ def test_clear_errors():
     with pytest.raises(ValueError, match="unknown ISO 8608 class"):
         roads.iso8608("Z")
     assert bl.kmh(36) == pytest.approx(10.0)
+
+
+def test_nan_anywhere_in_a_road_raises():
+    """A NaN position or start would make a bump silently vanish (issue 17)."""
+    import math
+
+    qc = bl.models.quarter_car.build(bl.load_params("quarter_car"))
+    with pytest.raises(ValueError, match="bump position x0 must be a finite"):
+        bl.roads.half_sine(0.05, 1.0, x0=math.nan)
+    with pytest.raises(ValueError, match="finite"):
+        bl.roads.sequence(bl.roads.half_sine(0.05, 1.0).components[0].shape, [1.0, math.inf])
+    with pytest.raises(ValueError, match="roughness amplitude contains NaN"):
+        bl.roads.Roughness(np.ones(2), np.array([1.0, np.nan]), np.zeros(2), 0.0, 1.0)
+    with pytest.raises(ValueError, match="x_start must be a finite"):
+        bl.roads.wheel_inputs(qc, profile=bl.roads.half_sine(0.05, 1.0), speed=5.0,
+                              t_end=1.0, x_start=math.nan)
+    with pytest.raises(ValueError, match="lead_time must be a finite"):
+        bl.sweep(qc, {"speed": [5.0]}, outputs=["z_s"], t_end=1.0,
+                 profile=bl.roads.half_sine(0.05, 1.0), lead_time=math.nan)
+    rough = bl.roads.iso8608("B", 10.0).components[0]
+    with pytest.raises(ValueError):
+        rough.amplitude[0] = 1.0                       # read-only: cached by content
