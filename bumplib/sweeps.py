@@ -48,6 +48,7 @@ from __future__ import annotations
 
 import gc
 import importlib
+import math
 import os
 import sys
 import time
@@ -542,19 +543,26 @@ def _z0(plan, road, x0, n):
 def model_stack(system, param_sets: Sequence[Mapping[str, float]], outputs=None):
     """Numeric matrices of one symbolic system for many parameter sets (stacked arrays).
 
-    Returns a dict with M, C, K, B_r, B_rdot (B, n, ·) and ``outputs``: name -> rows dict
-    of stacked arrays, plus coordinates and inputs — what :func:`plan_stack` needs.  One
+    ``param_sets``: mappings, or a DataFrame with one column per parameter.  Returns a
+    dict with M, C, K, B_r, B_rdot (B, n, ·) and ``outputs``: name -> rows dict of
+    stacked arrays, plus coordinates and inputs — what :func:`plan_stack` needs.  One
     call of the cached, flat lambdified function for all sets (each entry evaluated on an
     array of the sets' parameter values); no LinearModel objects are built.
     """
     from .numeric import OUTPUT_GROUPS, check_parameters, lambdified_flat
 
     names = [s.name for s in system.parameters]
-    param_sets = list(param_sets)
-    if not param_sets:
+    if isinstance(param_sets, pd.DataFrame):          # one column per parameter (fast)
+        frame = param_sets
+        param_sets = _Rows(frame)
+    else:
+        param_sets = list(param_sets)
+        frame = None
+    if not len(param_sets):
         raise ValueError("no parameter sets")
     check_parameters(system, param_sets[0], warn=False)   # names, kinds: once, in full
-    table = np.array([[float(p[n]) for n in names] for p in param_sets])
+    table = frame[names].to_numpy(float) if frame is not None else \
+        np.array([[float(p[n]) for n in names] for p in param_sets])
     kinds = {s.name: k for s, k in system.parameter_kinds.items()}
     bad = ~np.isfinite(table)
     for i, n in enumerate(names):
@@ -585,6 +593,19 @@ def model_stack(system, param_sets: Sequence[Mapping[str, float]], outputs=None)
         name: {g: arrays[(name, g)].reshape(B, sizes[g]) for g in OUTPUT_GROUPS}
         for name in system.outputs if wanted is None or name in wanted}
     return stack
+
+
+class _Rows:
+    """Rows of a DataFrame as mappings, on demand (for messages about one set)."""
+
+    def __init__(self, frame):
+        self.frame = frame
+
+    def __len__(self):
+        return len(self.frame)
+
+    def __getitem__(self, i):
+        return self.frame.iloc[int(i)].to_dict()
 
 
 def plan_stack(stack, dt: float, columns: Sequence[str], block: int | None = None) -> ScanPlan:
@@ -1089,40 +1110,43 @@ def _check_parameter_sets(system, base_params, df, param_cols, dt):
     one): values outside the ranges of road vehicles and natural frequencies outside
     0.3–100 Hz (one :class:`PlausibilityWarning` each, counting the sets), a singular
     stiffness matrix (:class:`ParameterError`, naming the case) and the time step against
-    the fastest mode of any set (:class:`~bumplib.simulate.TimeStepWarning`)."""
+    the fastest mode of any set (:class:`~bumplib.simulate.TimeStepWarning`).  About 15 ms
+    per 1000 sets of an 8-DoF car."""
     from . import plausibility as pl
     from .numeric import parameter_kinds
 
     names = [s.name for s in system.parameters]
     kinds = parameter_kinds(system)
-    psets = [{**base_params, **row} for row in df[param_cols].to_dict("records")]
-    stack = model_stack(system, psets, outputs=[])
-    table = np.array([[float(p[n]) for n in names] for p in psets])
+    sets = pd.DataFrame({n: df[n].to_numpy(float) if n in df else
+                         np.full(len(df), float(base_params[n])) for n in names})
+    stack = model_stack(system, sets, outputs=[])
+    table = sets.to_numpy()
     pl.warn_values(names, kinds, table, f"{system.name}: ")
-    Kt, _ = pl._scaled(stack["M"], stack["K"])
-    sv = np.linalg.svd(Kt, compute_uv=False)                       # (sets, n), descending
-    singular = sv[:, -1] <= pl.SINGULAR_RTOL * sv[:, 0]
+    M, K, coords = stack["M"], stack["K"], stack["coordinates"]
+    Kt, _ = pl._scaled(M, K)
+    w2 = np.linalg.eigvalsh(0.5 * (Kt + np.swapaxes(Kt, -1, -2)))    # (sets, n), ascending
+    singular = w2[:, 0] <= pl.SINGULAR_RTOL * np.abs(w2).max(axis=1)
     if singular.any():
         i = int(np.argmax(singular))
-        hints = pl.parameter_hints(names, kinds, table[i])
-        pl.check_static_equilibrium(stack["M"][i], stack["K"][i], stack["coordinates"],
-                                    f"{system.name}: case {i}", hints)
-    freqs, phi = pl.mode_frequencies(stack["M"], stack["K"])        # (sets, n)
-    lo, hi = pl.FREQUENCY_RANGE_HZ
-    coords = stack["coordinates"]
+        pl.check_static_equilibrium(M[i], K[i], coords, f"{system.name}: case {i}",
+                                    pl.parameter_hints(names, kinds, table[i]))
+    freqs = np.sqrt(np.clip(w2, 0.0, None)) / (2 * math.pi)
 
-    def name(i, j):
-        return pl.dominant(freqs[i], phi[i], stack["M"][i], j, coords)
+    def name(i, j):                       # the dominant coordinate(s) of mode j of set i
+        f, phi = pl.mode_frequencies(M[i], K[i])
+        return pl.dominant(f, phi, M[i], j, coords)
+    lo, hi = pl.FREQUENCY_RANGE_HZ
     for side, bad in (("low", freqs < lo), ("high", freqs > hi)):
         rows = np.flatnonzero(bad.any(axis=1))
         if rows.size:
             i = rows[0]
             j = int(np.flatnonzero(bad[i])[0 if side == "low" else -1])
-            where = (f"{system.name}: in {rows.size} of {len(psets)} parameter sets "
+            where = (f"{system.name}: in {rows.size} of {len(sets)} parameter sets "
                      f"(e.g. case {i}) a ")
             pl.warn_outside(pl.frequency_messages([freqs[i, j]], [name(i, j)], where)[0])
-    i, j = np.unravel_index(np.argmax(freqs), freqs.shape)
-    _simulate.check_time_step(_FastestMode(system.name, float(freqs[i, j]), name(i, j)), dt)
+    i = int(np.argmax(freqs[:, -1]))
+    _simulate.check_time_step(_FastestMode(system.name, float(freqs[i, -1]),
+                                           name(i, freqs.shape[1] - 1)), dt)
 
 
 class _FastestMode:
