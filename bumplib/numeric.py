@@ -221,6 +221,9 @@ class LinearModel:
                 raise AttributeError(f"cannot assign {key!r}: {REBUILD_HINT}")
         object.__setattr__(self, key, value)
 
+    def __getstate__(self):           # pickling: without the cached discretisations
+        return {**self.__dict__, "_cache": {}}
+
     def __setstate__(self, state):    # unpickling: the arrays come back writable
         for key in self.FROZEN:
             if state.get(key) is not None:

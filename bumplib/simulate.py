@@ -234,31 +234,25 @@ def output_names(outputs, what: str = "outputs"):
     return names
 
 
-def initial_state(model, x0, batch: int | None = None) -> np.ndarray:
-    """``x0`` checked: 2n finite values ``[q, q̇]`` (or ``(batch, 2n)``); zeros for None."""
+def initial_state(model, x0) -> np.ndarray:
+    """``x0`` checked: 2n finite values ``[q, q̇]`` (a new array); zeros for None."""
     n = len(model.coordinates)
     if x0 is None:
-        return np.zeros(2 * n) if batch is None else np.zeros((batch, 2 * n))
+        return np.zeros(2 * n)
     order = [*model.coordinates, *(c + "_dot" for c in model.coordinates)]
     try:
         x = np.array(x0, dtype=float)
     except (TypeError, ValueError):
         raise TypeError(f"x0 must be numbers [q, q̇] in the order {order}; got "
                         f"{type(x0).__name__}") from None
-    shapes = [(2 * n,)] + ([] if batch is None else [(batch, 2 * n)])
-    if x.shape not in shapes:
-        if x.ndim == 1:
-            got = f"{x.size} value(s)"
-        else:
-            got = f"an array of shape {x.shape}"
+    if x.shape != (2 * n,):
+        got = f"{x.size} value(s)" if x.ndim == 1 else f"an array of shape {x.shape}"
         raise ValueError(f"x0 must hold the 2n = {2 * n} initial values [q, q̇] in the "
-                         f"order {order}" + (f" (or one such row per case, shape "
-                                             f"({batch}, {2 * n}))" if batch else "")
-                         + f"; got {got}")
+                         f"order {order}; got {got}")
     if not np.all(np.isfinite(x)):
-        bad = [order[i % (2 * n)] for i in np.flatnonzero(~np.isfinite(x.reshape(-1)))]
-        raise ValueError(f"x0 contains NaN or inf (at {sorted(set(bad))}); give finite "
-                         "initial values (m, rad, m/s, rad/s), or None for rest")
+        bad = [order[i] for i in np.flatnonzero(~np.isfinite(x))]
+        raise ValueError(f"x0 contains NaN or inf (at {bad}); give finite initial values "
+                         "(m, rad, m/s, rad/s), or None for rest")
     return x
 
 
