@@ -119,7 +119,7 @@ def warn_values(names, kinds, values, where: str = "") -> None:
         warn_outside(msg)
 
 
-def _scaled(M, K):
+def mass_scaled(M, K):
     """``Kt = L⁻¹ K L⁻ᵀ`` with ``M = L Lᵀ`` (same eigenvalues as K φ = ω² M φ)."""
     L = np.linalg.cholesky(M)
     Li = np.linalg.inv(L)
@@ -133,7 +133,7 @@ def mode_frequencies(M, K):
     K need not be symmetric (a printed, non-Lagrangian variant): its symmetric part is
     used, so this is a plausibility measure there, not that model's modes.
     """
-    Kt, LiT = _scaled(np.asarray(M, float), np.asarray(K, float))
+    Kt, LiT = mass_scaled(np.asarray(M, float), np.asarray(K, float))
     w2, v = np.linalg.eigh(0.5 * (Kt + np.swapaxes(Kt, -1, -2)))
     return np.sqrt(np.clip(w2, 0.0, None)) / (2 * math.pi), LiT @ v
 
@@ -153,7 +153,7 @@ def dominant(freqs, phi, M, j: int, coordinates, rtol: float = 1e-6) -> str:
 def singular_modes(M, K) -> list[int]:
     """Indices (in the ascending order of :func:`mode_frequencies`) of the modes without
     stiffness: ``K`` singular relative to its largest generalised eigenvalue."""
-    Kt, _ = _scaled(np.asarray(M, float), np.asarray(K, float))
+    Kt, _ = mass_scaled(np.asarray(M, float), np.asarray(K, float))
     s = np.linalg.svd(Kt, compute_uv=False)
     s_max = s.max() if s.size else 0.0
     return [i for i in range(s.size) if s[::-1][i] <= SINGULAR_RTOL * s_max] \
@@ -215,8 +215,7 @@ def parameter_hints(names, kinds, values, which=("stiffness", "length")) -> str:
     return f"; in this parameter set: {', '.join(parts)}" if parts else ""
 
 
-__all__ = ["FREQUENCY_RANGE_HZ", "ParameterError", "PlausibilityWarning", "RANGES",
+__all__ = ["FREQUENCY_RANGE_HZ", "KIND_NAMES", "ParameterError", "PlausibilityWarning", "RANGES",
            "check_model_frequencies", "check_static_equilibrium", "dominant",
-           "frequency_messages", "mode_frequencies",
-           "parameter_hints", "singular_modes", "value_warnings", "warn_outside",
-           "warn_values"]
+           "frequency_messages", "mass_scaled", "mode_frequencies", "parameter_hints",
+           "singular_modes", "value_warnings", "warn_outside", "warn_values"]

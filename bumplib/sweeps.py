@@ -1123,7 +1123,7 @@ def _check_parameter_sets(system, base_params, df, param_cols, dt):
     table = sets.to_numpy()
     pl.warn_values(names, kinds, table, f"{system.name}: ")
     M, K, coords = stack["M"], stack["K"], stack["coordinates"]
-    Kt, _ = pl._scaled(M, K)
+    Kt, _ = pl.mass_scaled(M, K)
     w2 = np.linalg.eigvalsh(0.5 * (Kt + np.swapaxes(Kt, -1, -2)))    # (sets, n), ascending
     singular = w2[:, 0] <= pl.SINGULAR_RTOL * np.abs(w2).max(axis=1)
     if singular.any():
