@@ -39,4 +39,4 @@ lab: $(STAMP)
 	$(BIN)/jupyter lab --ip=127.0.0.1 --no-browser --notebook-dir=notebooks
 
 clean:
-	rm -rf build .pytest_cache
+	rm -rf build .pytest_cache .hypothesis
