@@ -52,11 +52,13 @@ PYTHONS ?= python3.11 python3.12 python3.13
 test-pythons:
 	set -e; for py in $(PYTHONS); do $$py scripts/portable.py --python $$py --kernels default; done
 
+# both benchmarks run; the target fails if either misses a target
 benchmark: $(STAMP)
-	$(BIN)/python benchmarks/simulate.py
+	$(BIN)/python benchmarks/simulate.py; s=$$?; \
+	  $(BIN)/python benchmarks/read_recording.py; r=$$?; test $$s -eq 0 && test $$r -eq 0
 
 lab: $(STAMP)
 	$(BIN)/jupyter lab --ip=127.0.0.1 --no-browser --notebook-dir=notebooks
 
 clean:
-	rm -rf build .pytest_cache
+	rm -rf build .pytest_cache .hypothesis

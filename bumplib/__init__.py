@@ -6,14 +6,15 @@ helpers and the claims ledger.  SI units throughout (convert at the edges with `
 """
 from importlib import import_module
 
-from . import (constants, display, lagrange, ledger, liftoff, models, numeric, params, paths,
-               published, registry, roads)
+from . import (constants, display, files, lagrange, ledger, liftoff, models, numeric, params,
+               paths, plausibility, published, registry, roads)
 from .lagrange import LagrangianSystem
 from .ledger import Ledger
 from .numeric import LinearModel, NonlinearModel, ParameterError
 from .params import Params, load_params
+from .plausibility import PlausibilityWarning
 from .roads import kmh
-from .simulate import WheelLiftWarning, simulate
+from .simulate import TimeStepWarning, WheelLiftWarning, simulate
 from . import sweeps
 from .sweeps import sweep  # the function; the batch machinery is bumplib.sweeps
 
@@ -30,6 +31,7 @@ def __getattr__(name):
 
 
 __all__ = ["LagrangianSystem", "Ledger", "LinearModel", "NonlinearModel", "ParameterError",
-           "Params", "WheelLiftWarning", "constants", "display", "kmh", "lagrange", "ledger",
-           "liftoff", "load_params", "models", "numeric", "params", "paths", "published",
-           "registry", "roads", "simulate", "sweep", "sweeps", *_LAZY]
+           "Params", "PlausibilityWarning", "TimeStepWarning", "WheelLiftWarning", "constants",
+           "display", "files", "kmh", "lagrange", "ledger", "liftoff", "load_params", "models",
+           "numeric", "params", "paths", "plausibility", "published", "registry", "roads",
+           "simulate", "sweep", "sweeps", *_LAZY]

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from . import files
 from .display import round_frame, sig  # noqa: F401 (sig: the ledger's rounding rule)
 from .paths import repo_root
 from .registry import PAPERS
@@ -55,6 +56,14 @@ class Ledger:
             raise ValueError(f"claim id {id!r} recorded twice in {self.paper}")
         pub = _number(published)
         our = _number(ours)
+        for label, v in (("published", pub), ("ours", our)):
+            if isinstance(v, float) and not math.isfinite(v):
+                raise ValueError(
+                    f"claim {id!r}: {label} = {v}, not a number to compare: "
+                    + ("the computation failed or diverged; fix it before recording the "
+                       "claim, or record what happened as text with an explicit status"
+                       if label == "ours" else "give the value the paper prints (with its "
+                       "location), or text such as 'not given' with an explicit status"))
         rel = None
         if isinstance(pub, float) and isinstance(our, float) and pub != 0:
             rel = (our - pub) / abs(pub)
@@ -102,8 +111,7 @@ class Ledger:
             return None
         path = Path(root or repo_root()) / "results" / "claims" / f"{self.paper}.csv"
         path.parent.mkdir(parents=True, exist_ok=True)
-        round_frame(self.frame(), 6).to_csv(path, index=False)
-        return path
+        return files.write_text(path, round_frame(self.frame(), 6).to_csv(index=False))
 
 
 def _number(v):
@@ -158,9 +166,7 @@ def build_report(root: Path | None = None) -> str:
 
 def write_report(root: Path | None = None) -> Path:
     root = Path(root or repo_root())
-    path = root / "REPRODUCTION.md"
-    path.write_text(build_report(root))
-    return path
+    return files.write_text(root / "REPRODUCTION.md", build_report(root))
 
 
 __all__ = ["COLUMNS", "Ledger", "STATUSES", "WRITE_ENV", "build_report", "paper_title",

@@ -74,7 +74,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import roads
+from . import files, roads
 from .constants import STANDARD_GRAVITY as G0
 
 GENERATOR = "bumplib.synthetic"
@@ -973,9 +973,7 @@ def generate(out_dir, scs=None) -> list[Path]:
     paths = []
     for res in simulate_all(scs):
         for name, data in render(res).items():
-            p = out_dir / name
-            p.write_bytes(data)
-            paths.append(p)
+            paths.append(files.write_bytes(out_dir / name, data))
     return paths
 
 

@@ -7,6 +7,8 @@ import sys
 
 import nbformat
 
+from bumplib import files
+
 for path in sys.argv[1:]:
     nb = nbformat.read(path, as_version=4)
     changed = False
@@ -16,5 +18,6 @@ for path in sys.argv[1:]:
             changed = True
     if nb.metadata.get("language_info", {}).pop("version", None) is not None:
         changed = True
-    if changed:
-        nbformat.write(nb, path)
+    if changed:                 # as nbformat.write writes it, but atomically
+        text = nbformat.writes(nb)
+        files.write_text(path, text if text.endswith("\n") else text + "\n")
