@@ -9,7 +9,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 NOTEBOOKS := $(sort $(wildcard notebooks/*.ipynb))
 
-.PHONY: reproduce sync test test-portable test-kernel test-pythons lab venv clean benchmark
+.PHONY: reproduce sync test lint test-portable test-kernel test-pythons lab venv clean benchmark
 
 venv: $(STAMP)
 
@@ -36,6 +36,10 @@ reproduce: sync
 
 test: $(STAMP)
 	$(BIN)/python -m pytest
+
+# pyflakes, pycodestyle and import order (configured in pyproject.toml [tool.ruff])
+lint: $(STAMP)
+	$(BIN)/ruff check .
 
 # the whole suite under several BLAS kernels / CPU feature sets / thread counts, in a fresh
 # venv set up by the README's pip route (scripts/portable.py says which ran, which were skipped)

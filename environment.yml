@@ -17,5 +17,6 @@ dependencies:
   - nbconvert=7.16.6
   - ipykernel=6.30.1
   - jupytext=1.19.8
+  - ruff=0.17.7
   - pip:
       - -e .

@@ -45,6 +45,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 
 import bumplib as bl  # noqa: E402
+
 sw = importlib.import_module("bumplib.sweeps")
 
 S = importlib.import_module("bumplib.simulate")

@@ -6,8 +6,23 @@ helpers and the claims ledger.  SI units throughout (convert at the edges with `
 """
 from importlib import import_module
 
-from . import (constants, display, files, lagrange, ledger, liftoff, models, numeric, params,
-               paths, plausibility, published, registry, roads)
+from . import (
+    constants,
+    display,
+    files,
+    lagrange,
+    ledger,
+    liftoff,
+    models,
+    numeric,
+    params,
+    paths,
+    plausibility,
+    published,
+    registry,
+    roads,
+    sweeps,
+)
 from .lagrange import LagrangianSystem
 from .ledger import Ledger
 from .numeric import LinearModel, NonlinearModel, ParameterError
@@ -15,7 +30,6 @@ from .params import Params, load_params
 from .plausibility import PlausibilityWarning
 from .roads import kmh
 from .simulate import TimeStepWarning, WheelLiftWarning, simulate
-from . import sweeps
 from .sweeps import sweep  # the function; the batch machinery is bumplib.sweeps
 
 __version__ = "0.1.0"

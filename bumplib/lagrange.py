@@ -16,8 +16,8 @@ coefficient, so a notebook can list every typo in a machine-readable table.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 import functools
+from dataclasses import dataclass, field
 from functools import cached_property
 from types import MappingProxyType
 from typing import Mapping, Sequence
@@ -25,6 +25,7 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 import sympy as sm
+
 t = sm.Symbol("t")  # the time symbol, the same as sympy.physics.mechanics.dynamicsymbols._t
 
 
@@ -531,6 +532,7 @@ def symbols_with_kinds(spec: Mapping[str, str]) -> tuple[list[sm.Symbol], dict]:
     return out, kinds
 
 
-__all__ = ["KIND_UNITS", "PARAMETER_KINDS", "LagrangianSystem", "LinearMatrices", "NotLinearError", "normal_form",
+__all__ = ["KIND_UNITS", "PARAMETER_KINDS", "LagrangianSystem", "LinearMatrices", "NotLinearError",
+           "normal_form",
            "compare_coefficients", "errata_coverage", "four_wheel_positions", "load_errata",
            "symbols_with_kinds", "name_of", "dynamicsymbols", "t"]

@@ -293,10 +293,11 @@ class LinearModel:
             basis = np.linalg.qr(vec[:, group] * scale[:, None])[0]
             weights[group] = np.sqrt(np.sum(np.abs(basis) ** 2, axis=1))
         rows = []
-        for k, l in enumerate(lam):
-            wn = abs(l)
-            rows.append({"natural_hz": wn / (2 * math.pi), "damped_hz": abs(l.imag) / (2 * math.pi),
-                         "damping_ratio": -l.real / wn if wn > 0 else np.nan,
+        for k, lam_k in enumerate(lam):
+            wn = abs(lam_k)
+            rows.append({"natural_hz": wn / (2 * math.pi),
+                         "damped_hz": abs(lam_k.imag) / (2 * math.pi),
+                         "damping_ratio": -lam_k.real / wn if wn > 0 else np.nan,
                          "dominant": leaders(weights[k], self.coordinates)})
         df = pd.DataFrame(rows)
         # equal frequencies are ordered by label, not by the order LAPACK returned them in

@@ -130,7 +130,8 @@ class Knots:
             w = np.where(span > 0, (tq - t[i0]) / np.where(span > 0, span, 1.0), 0.0)
         w = np.clip(w, 0.0, 1.0)[:, None]
         val = v[i0] * (1 - w) + v[i1] * w
-        slope = np.where((span > 0)[:, None], (v[i1] - v[i0]) / np.where(span > 0, span, 1.0)[:, None], 0.0)
+        safe_span = np.where(span > 0, span, 1.0)[:, None]
+        slope = np.where((span > 0)[:, None], (v[i1] - v[i0]) / safe_span, 0.0)
         before = tq < t[0]
         after = tq > t[-1]
         val[before] = v[0]
@@ -1046,8 +1047,8 @@ class ScanPlan:
         """δ (E, ns): exact forcing of kinks/jumps at time h before their interval's end.
 
         With Γ1(h) = ∫_0^h e^{Aσ} B dσ and R(h) = ∫_0^h e^{Aσ} B (h − σ) dσ
-        (so G1 = Γ1(dt), G2 = R(dt)/dt), a slope change Δ at h adds (R(h) − R(dt) h/dt) Δ and a jump Δ adds
-        (Γ1(h) − R(dt)/dt) Δ to what the regular grid formula already contains.
+        (so G1 = Γ1(dt), G2 = R(dt)/dt), a slope change Δ at h adds (R(h) − R(dt) h/dt) Δ and
+        a jump Δ adds (Γ1(h) − R(dt)/dt) Δ to what the regular grid formula already contains.
         """
         dt = self.dt
         mi = np.zeros(len(h), int) if model_index is None else model_index

@@ -55,7 +55,8 @@ def suspicious_numbers(text):
 
 def test_the_scanner_finds_what_it_should():
     found = dict(suspicious_numbers("residual 2.6368e-16, load 5277.2129 N, peak 6.289, 0.0, "
-                                    "below 1e-12 m, version 3.11.7, n = 1000000, 1.5e-09, -3.2e-17"))
+                                    "below 1e-12 m, version 3.11.7, n = 1000000, 1.5e-09, "
+                                    "-3.2e-17"))
     assert found == {"2.6368e-16": "round-off", "5277.2129": "more than 7 significant figures",
                      "-3.2e-17": "round-off"}
 
@@ -219,6 +220,7 @@ def test_stored_dominant_labels_follow_the_tie_rule(path):
 
 def test_ranking_states_ties_in_index_order():
     import pandas as pd
+
     from bumplib.display import ranking
     assert ranking(pd.Series({"c": 3.0, "a": 1.0, "b": 2.0})) == "a < b < c"
     tie = pd.Series({"hump": 2.0 * (1 + 1e-13), "bump": 1.0, "trapezoid": 2.0})

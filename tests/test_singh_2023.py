@@ -41,7 +41,8 @@ def test_matrices_symmetric_and_definite(model):
 
 
 def test_front_left_wheel_by_hand(sym):
-    """Newton for the FL wheel: m_uf z̈ = −k_f(z_fl − z_c) − c_f(ż_fl − ż_c) − k_t(z_fl − r) − c_t(ż_fl − ṙ)."""
+    """Newton for the FL wheel:
+    m_uf z̈ = −k_f(z_fl − z_c) − c_f(ż_fl − ż_c) − k_t(z_fl − r) − c_t(ż_fl − ṙ)."""
     p = sym.symbols
     z, th, ph, zfl, *_ = sym.coordinates
     r = sym.inputs[0]

@@ -50,7 +50,8 @@ def test_heave_equation_by_hand():
     q1, phi, q3, q4, q1df, q1pf = (c[n] for n in ("q1", "phi", "q3", "q4", "q1df", "q1pf"))
     d = lambda f: f.diff(t)  # noqa: E731
     # forces on the body (up positive): two suspensions and two seat mountings react on it
-    F_front = 2 * p["k_1f"] * (q3 - q1 - p["L_1"] * phi) + 2 * p["b_1"] * d(q3 - q1 - p["L_1"] * phi)
+    F_front = (2 * p["k_1f"] * (q3 - q1 - p["L_1"] * phi)
+               + 2 * p["b_1"] * d(q3 - q1 - p["L_1"] * phi))
     F_rear = 2 * p["k_1r"] * (q4 - q1 + p["L_2"] * phi) + 2 * p["b_1"] * d(q4 - q1 + p["L_2"] * phi)
     F_drv = p["k_c"] * (q1df - q1 + p["L_3"] * phi) + p["b_c"] * d(q1df - q1 + p["L_3"] * phi)
     F_pas = p["k_c"] * (q1pf - q1 + p["L_4"] * phi) + p["b_c"] * d(q1pf - q1 + p["L_4"] * phi)
@@ -66,8 +67,9 @@ def test_rear_axle_equation_by_hand():
     p, c = _sym()
     q1, phi, q4, q20 = c["q1"], c["phi"], c["q4"], c["q20"]
     d = lambda f: f.diff(t)  # noqa: E731
-    expected = (2 * p["m_2"] * q4.diff(t, 2) - 2 * p["k_2"] * (q20 - q4) - 2 * p["b_2"] * d(q20 - q4)
-                + 2 * p["k_1r"] * (q4 - q1 + p["L_2"] * phi) + 2 * p["b_1"] * d(q4 - q1 + p["L_2"] * phi))
+    expected = (2 * p["m_2"] * q4.diff(t, 2) - 2 * p["k_2"] * (q20 - q4)
+                - 2 * p["b_2"] * d(q20 - q4) + 2 * p["k_1r"] * (q4 - q1 + p["L_2"] * phi)
+                + 2 * p["b_1"] * d(q4 - q1 + p["L_2"] * phi))
     assert sm.simplify(skm.system().equation("q4") - expected) == 0
 
 

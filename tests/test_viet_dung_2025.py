@@ -108,7 +108,8 @@ def test_unilateral_equals_linear_while_in_contact(model):
     lin = bl.simulate(model, vd.road_inputs(model, "semi-sine", t_end=3.0), t_end=3.0)
     assert min_tyre_forces(model, nl).min() > 0
     for c in ("Z", "theta", "phi", "Z_a", "Z_1R"):
-        assert np.max(np.abs(nl[c] - lin[c])) < 1e-4 * np.max(np.abs(lin[c])), c  # road sampled at dt in lin
+        # (the linear run samples the road at dt)
+        assert np.max(np.abs(nl[c] - lin[c])) < 1e-4 * np.max(np.abs(lin[c])), c
 
 
 def test_unilateral_tyre_never_pulls(model):
@@ -120,7 +121,7 @@ def test_unilateral_tyre_never_pulls(model):
 
 
 def test_phone_kinematics_match_seat_mount(model):
-    """body_point_acceleration's a_z at the seat mount (r_x ahead, r_y left) is the model's Z_c''."""
+    """body_point_acceleration's a_z at the seat mount (r_x ahead, r_y left) is Z_c''."""
     p = bl.load_params("viet_dung_2025")
     res = bl.simulate(model, vd.road_inputs(model, "semi-sine", t_end=2.5), t_end=2.5)
     a = vd.body_point_acceleration(res, x=p["r_x"], y=p["r_y"], h=0.0)

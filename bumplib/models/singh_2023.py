@@ -17,8 +17,7 @@ from functools import lru_cache
 import sympy as sm
 
 from ..constants import STANDARD_GRAVITY_SYMBOLIC as STANDARD_GRAVITY
-from ..lagrange import LagrangianSystem, dynamicsymbols, four_wheel_positions, \
-    symbols_with_kinds, t
+from ..lagrange import LagrangianSystem, dynamicsymbols, four_wheel_positions, symbols_with_kinds, t
 from ..numeric import from_system
 from ..registry import paper
 

@@ -15,7 +15,6 @@ from .. import published, roads
 from ..models.comsol_full_car import PAPER, build, system
 from ..simulate import WheelLiftWarning, simulate
 
-
 # ------------------------------------------------------------------------------------------
 # roads of the paper (Sec. I-E; Figs 5-8 missing, dimensions in the TOML, calibrated)
 

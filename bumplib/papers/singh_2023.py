@@ -427,8 +427,9 @@ def comfort_map_figure(values: pd.DataFrame, title: str, unit: str,
     ``paper_band`` (km/h, inclusive; dashed orange) outlines the speeds the paper calls most
     comfortable (Sec. 6: 50-75 km/h); ``None`` leaves it out.
     """
-    from ..plotting import subplots
     from matplotlib.patches import Rectangle
+
+    from ..plotting import subplots
 
     fig, ax = subplots(figsize=(6.6, 4.1), grid=False)
     im = ax.imshow(values.to_numpy(), origin="lower", aspect="auto", cmap="viridis")

@@ -13,9 +13,14 @@ import math
 import numpy as np
 import pandas as pd
 
-from .singh_2023 import (HEIGHTS, published_main, published_tables, published_text,
-                         published_text_dieout, secondary_extrema)
-
+from .singh_2023 import (
+    HEIGHTS,
+    published_main,
+    published_tables,
+    published_text,
+    published_text_dieout,
+    secondary_extrema,
+)
 
 # --------------------------------------------------------------------------------------------
 # rows the paper contradicts

@@ -18,7 +18,6 @@ from ..constants import STANDARD_GRAVITY as G_N  # m/s² per g
 from ..models.skoda_half_car import PAPER
 from ..simulate import WheelLiftWarning, simulate
 
-
 # --------------------------------------------------------------------------------------------
 # road: Eqs (1)-(3)
 

@@ -19,6 +19,7 @@ from ..constants import STANDARD_GRAVITY
 from ..models.viet_dung_2025 import PAPER, WHEELS, system
 from ..simulate import Knots, simulate
 
+
 def parameter_table(params) -> pd.DataFrame:
     """Tab. 1 for display: value (SI), unit and whether an assumption applies, one row per name."""
     unit = system().parameter_units
