@@ -71,7 +71,7 @@ def workload():
     vdm = bl.models.viet_dung_2025
     model = vdm.build(bl.load_params("viet_dung_2025"))
     prof = vd.road_profiles("semi-sine")                 # Eqs (9)-(10)
-    return model, vdm.system(), prof["left"], prof["right"], "Viet Dung 2025 8-DoF + seat (Tab. 1)"
+    return model, prof["left"], prof["right"], "Viet Dung 2025 8-DoF + seat (Tab. 1)"
 
 
 # --------------------------------------------------------------------------------------------
@@ -230,15 +230,15 @@ def batch_roads(model, left, right, peak_sims):
            "sims/s", "(bl.sweep's default: 4 tyre forces more per run)")
 
 
-def batch_params(model, system, knots, peak_sims):
+def batch_params(model, knots, peak_sims):
     rng = np.random.default_rng(2)
     n = 1000
     p0 = model.params
     names = [k for k in ("K_1L", "K_1R", "K_2L", "K_2R", "C_1L", "C_1R", "C_2L", "C_2R",
                          "K_a", "C_a") if k in p0]
     cases = pd.DataFrame({k: p0[k] * rng.uniform(0.7, 1.3, n) for k in names})
-    kw = dict(outputs=OUTPUTS, reducer="peak", t_end=T_END, dt=DT, road=knots, system=system,
-              progress=False, check_tyres=False)
+    kw = dict(outputs=OUTPUTS, reducer="peak", t_end=T_END, dt=DT, road=knots, progress=False,
+              check_tyres=False)
     rates, _ = sweep_rates("params x1000", lambda w: bl.sweep(model, cases, workers=w, **kw),
                            n, peak_sims)
     best = max(rates.values())
@@ -283,7 +283,7 @@ def cold_start():
 
 def main():
     t_start = time.perf_counter()
-    model, system, left, right, label = workload()
+    model, left, right, label = workload()
     ns = 2 * len(model.coordinates)
     n_steps = int(round(T_END / DT))
     peak = matmul_peak()
@@ -293,7 +293,7 @@ def main():
            f"-> peak {peak_sims:.0f} sims/s")
     knots = single(model, left, right)
     batch_roads(model, left, right, peak_sims)
-    batch_params(model, system, knots, peak_sims)
+    batch_params(model, knots, peak_sims)
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     rss_c = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
     all_states = 1000 * (n_steps + 1) * ns * 8 / 2**20

@@ -17,7 +17,7 @@ coefficient, so a notebook can list every typo in a machine-readable table.
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from functools import cached_property
 from types import MappingProxyType
 from typing import Mapping, Sequence
@@ -132,6 +132,14 @@ class LagrangianSystem:
         for s, kind in self.parameter_kinds.items():
             if kind not in PARAMETER_KINDS:
                 raise ValueError(f"parameter {s}: kind {kind!r} is not one of {PARAMETER_KINDS}")
+
+    def __reduce__(self):
+        # pickled as its constructor arguments (a mappingproxy does not pickle; derived
+        # matrices are recomputed on demand), so a model that keeps its system pickles too
+        args = {f.name: getattr(self, f.name) for f in fields(self)}
+        for key in ("parameter_kinds", "outputs", "tyre_forces", "input_positions"):
+            args[key] = dict(args[key])
+        return (functools.partial(LagrangianSystem, **args), ())
 
     # -- names -----------------------------------------------------------------------------
     @property

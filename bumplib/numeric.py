@@ -1,7 +1,11 @@
 """Numeric models: ``LinearModel`` (M, C, K, B_r, B_rdot as numpy) and ``NonlinearModel``.
 
-Symbolic systems are lambdified once (``cse=True``) and cached per system, so building a
-model for a new parameter set costs one call of the generated function.
+Symbolic systems are lambdified once (``cse=True``, :func:`lambdified`) and cached per
+system, so building a model for a new parameter set costs one call of the generated
+function — with numbers for one model (:func:`from_system`) or with arrays of values for a
+stack of models (:func:`bumplib.sweeps.model_stack`); :func:`numeric_arrays` is that call.
+A model built from a system keeps it (``model.system``) and its parameter set
+(``model.params``), so a parameter sweep needs nothing else.
 
 A :class:`LinearModel` is immutable: its matrices are read-only, so what the simulator
 caches for it (discretisations, scan plans) can never go stale.  Change a parameter by
@@ -105,13 +109,20 @@ class LinearModel:
         Dynamic tyre force outputs (compression positive) checked for lift-off in simulate.
     input_positions : mapping input -> (distance behind the front axle [m], side)
         Where each tyre contact is, for :func:`bumplib.roads.wheel_inputs`.
+    name : str
+    params : mapping, optional
+        The parameter set the matrices were computed from.
+    system : LagrangianSystem, optional
+        The symbolic system they were computed from (with ``params``): what
+        :func:`bumplib.sweep` re-evaluates for other parameter values.
 
     Build it from numpy matrices directly (a textbook model needs no SymPy) or from a
-    symbolic system with :func:`from_system`.
+    symbolic system with :func:`from_system` (which sets ``params`` and ``system``).
 
     The model is immutable: M, C, K, B_r, B_rdot, gravity and the output rows are read-only
-    arrays (:class:`ModelArray`) that cannot be reassigned either, so ``m.K *= 2`` raises a
-    ``ValueError`` instead of leaving the simulator's cached discretisation stale.  To
+    arrays (:class:`ModelArray`) that cannot be reassigned either (nor ``params`` and
+    ``system``), so ``m.K *= 2`` raises a ``ValueError`` instead of leaving the simulator's
+    cached discretisation stale.  To
     change a parameter of a model built from a parameter set, rebuild it
     (``bl.models.quarter_car.build(p.replace(k_s=3e4))``: outputs such as tyre forces
     follow the new values); to change a matrix itself, :meth:`replace` returns a new model.
@@ -119,12 +130,12 @@ class LinearModel:
     cached plans).
     """
 
-    #: attributes fixed at construction (their arrays are read-only; reassigning raises)
+    #: arrays fixed at construction (read-only; reassigning raises)
     FROZEN = ("M", "C", "K", "B_r", "B_rdot", "gravity")
 
     def __init__(self, M, C, K, B_r, B_rdot=None, coordinates=None, inputs=None,
                  outputs=None, gravity=None, tyre_forces=None, input_positions=None,
-                 name: str = "", params=None):
+                 name: str = "", params=None, system=None):
         M, C, K = (np.atleast_2d(np.asarray(a, dtype=float)) for a in (M, C, K))
         n = M.shape[0]
         B_r = np.asarray(B_r, dtype=float).reshape(n, -1)
@@ -153,7 +164,8 @@ class LinearModel:
             raise ValueError(f"{len(self.coordinates)} coordinate names for {n} coordinates "
                              f"or {len(self.inputs)} input names for {m} inputs")
         self.name = name
-        self.params = params
+        object.__setattr__(self, "params", params)
+        object.__setattr__(self, "system", system)
         G = None if gravity is None else frozen(np.asarray(gravity, float).reshape(n))
         object.__setattr__(self, "gravity", G)
         if G is not None:      # q0 = K⁻¹ G must exist (numpy's bare LinAlgError otherwise)
@@ -197,26 +209,28 @@ class LinearModel:
 
         ``m.replace(K=2 * m.K)``, ``m.replace(C=C_new, name="stiffer dampers")``.  Accepts
         M, C, K, B_r, B_rdot, gravity, coordinates, inputs, tyre_forces, input_positions,
-        name and params.  Named outputs keep their rows (static offsets are recomputed):
-        rows are not derived from the matrices, so a tyre force ``k_t (r − z_u)`` keeps
-        the old k_t when K changes.  ``params`` becomes None unless given, because the
-        changed matrices no longer follow from it.  For a model built from a parameter
-        set, rebuilding with the changed parameter is usually what you want.
+        name, params and system.  Named outputs keep their rows (static offsets are
+        recomputed): rows are not derived from the matrices, so a tyre force ``k_t (r −
+        z_u)`` keeps the old k_t when K changes.  ``params`` and ``system`` become None
+        unless given (or only ``name`` changes), because the changed model no longer
+        follows from them.  For a model built from a parameter set, rebuilding with the
+        changed parameter is usually what you want.
         """
         args = {key: getattr(self, key) for key in
                 ("M", "C", "K", "B_r", "B_rdot", "coordinates", "inputs", "gravity",
-                 "tyre_forces", "input_positions", "name")}
-        args["params"] = None
+                 "tyre_forces", "input_positions", "name", "params", "system")}
         unknown = sorted(set(changes) - set(args))
         if unknown:
             raise TypeError(f"replace() got unknown argument(s) {unknown}; it accepts "
                             f"{sorted(args)}")
+        if set(changes) - {"name"}:         # the model no longer follows from its system
+            args["params"] = args["system"] = None
         args.update(changes)
         args["outputs"] = {key: out for key, out in self._outputs.items()}
         return LinearModel(**args)
 
     def __setattr__(self, key, value):
-        if key in self.FROZEN or key in ("outputs", "_cache"):
+        if key in self.FROZEN or key in ("params", "system", "outputs", "_cache"):
             if key in self.__dict__ or key == "outputs":
                 raise AttributeError(f"cannot assign {key!r}: {REBUILD_HINT}")
         object.__setattr__(self, key, value)
@@ -230,8 +244,9 @@ class LinearModel:
                 state[key] = frozen(state[key])
         object.__getattribute__(self, "__dict__").update(state)
 
-    def _cached(self, key, build):
-        """``build()`` computed once per model and key (discretisations, plans, f_max)."""
+    def cached(self, key, build):
+        """``build()`` computed once per model and key: what the simulator derives from the
+        (immutable) model — discretisations, scan plans, the fastest mode."""
         hit = self._cache.get(key)
         if hit is None:
             if len(self._cache) > 64:
@@ -258,7 +273,11 @@ class LinearModel:
             f, phi = plausibility.mode_frequencies(self.M, self.K)
             return float(f[-1]), plausibility.dominant(f, phi, self.M, f.size - 1,
                                                        self.coordinates)
-        return self._cached("fastest_mode", find)
+        return self.cached("fastest_mode", find)
+
+    def solve_mass(self, Y) -> np.ndarray:
+        """``M⁻¹ Y`` (by the Cholesky factor of M computed once)."""
+        return sla.cho_solve(self._chol, Y)
 
     def state_matrix(self) -> np.ndarray:
         n = len(self.coordinates)
@@ -374,28 +393,15 @@ def _per_system(build):
 
 
 @_per_system
-def _lambdified(system):
-    """Lambdify every numeric array of a linear system once (cse=True); cached per system."""
-    import sympy as sm
+def lambdified(system):
+    """``(f, layout)``: every entry of M, C, K, B_r, B_rdot, G, the output rows and the
+    input positions as one flat list of scalar expressions, lambdified once (cse=True);
+    cached per system.
 
-    mats = system.matrices()
-    outs = system.output_rows()
-    pos = {k: tuple(sm.sympify(v) for v in p if v is not None and not isinstance(v, str))
-           for k, p in system.input_positions.items()}
-    exprs = [mats.M, mats.C, mats.K, mats.B_r, mats.B_rdot, mats.G,
-             [[outs[o][g] for g in OUTPUT_GROUPS] for o in outs],
-             [list(p) for p in pos.values()]]
-    return sm.lambdify([system.parameters], exprs, modules="numpy", cse=True)
-
-
-@_per_system
-def lambdified_flat(system):
-    """``(f, layout)``: every entry of M, C, K, B_r, B_rdot, G and the output rows as one
-    flat list of scalar expressions, lambdified once (cse=True); cached per system.
-
-    ``f([p_1, …, p_P])`` takes numbers or equal-length arrays (one value per parameter
-    set) and returns one number or array per entry, so many parameter sets cost one call.
-    ``layout`` lists ``(name, shape)`` in order; output rows are named ``(output, group)``.
+    ``f([p_1, …, p_P])`` takes numbers (one model) or equal-length arrays (one value per
+    parameter set: a stack) and returns one number or array per entry, so many parameter
+    sets cost one call.  ``layout`` lists ``(name, shape)`` in order; output rows are named
+    ``(output, group)``, input positions ``("position", input)``.
     """
     import sympy as sm
 
@@ -404,12 +410,41 @@ def lambdified_flat(system):
     parts = [("M", mats.M), ("C", mats.C), ("K", mats.K), ("B_r", mats.B_r),
              ("B_rdot", mats.B_rdot), ("G", mats.G)]
     parts += [((o, g), outs[o][g]) for o in outs for g in OUTPUT_GROUPS]
+    for k, p in system.input_positions.items():    # (distance [expression], side [str])
+        distance = [sm.sympify(v) for v in p if v is not None and not isinstance(v, str)]
+        if distance:
+            parts.append((("position", k), [distance[:1]]))
     layout, flat = [], []
     for name, expr in parts:
         m = sm.Matrix(expr) if not isinstance(expr, sm.MatrixBase) else expr
         layout.append((name, m.shape))
         flat.extend(m)
     return sm.lambdify([system.parameters], flat, modules="numpy", cse=True), layout
+
+
+def numeric_arrays(system, values) -> dict:
+    """Every numeric array of a linear system: ``{name: array}`` with the names of
+    :func:`lambdified`'s layout, for one parameter set (``values`` (P,) in the order of
+    ``system.parameters``: arrays of their shapes) or B sets (``values`` (B, P): arrays
+    (B, …))."""
+    fn, layout = lambdified(system)
+    values = np.asarray(values, float)
+    if values.ndim == 1:                   # one model: plain numbers in, plain numbers out
+        flat = [float(v) for v in fn([float(v) for v in values])]
+        out, at = {}, 0
+        for name, (r, c) in layout:
+            out[name] = np.array(flat[at:at + r * c], float).reshape(r, c)
+            at += r * c
+        return out
+    B = values.shape[0]
+    flat = np.empty((sum(r * c for _, (r, c) in layout), B))
+    for i, v in enumerate(fn([values[:, j] for j in range(values.shape[1])])):
+        flat[i] = v                        # an array over the sets, or a constant entry
+    out, at = {}, 0
+    for name, (r, c) in layout:
+        out[name] = flat[at:at + r * c].T.reshape(B, r, c)
+        at += r * c
+    return out
 
 
 def check_parameters(system, params: Mapping[str, float], strict: bool = True,
@@ -457,13 +492,14 @@ def from_system(system, params: Mapping[str, float], strict: bool = True) -> Lin
     Checks the parameters (:func:`check_parameters`), refuses a tyre without stiffness and
     a singular stiffness matrix (:class:`ParameterError`: no static equilibrium), and
     warns (:class:`PlausibilityWarning`) about natural frequencies outside 0.3–100 Hz.
+    The model keeps ``system`` and ``params``.
     """
     vals = check_parameters(system, params, strict)
     names, kinds = [s.name for s in system.parameters], parameter_kinds(system)
     hints = plausibility.parameter_hints(names, kinds, vals)
-    M, C, K, B_r, B_rdot, G, out_rows, pos = _lambdified(system)(vals)
-    outputs = {name: {g: np.asarray(r, float).reshape(-1) for g, r in zip(OUTPUT_GROUPS, rows)}
-               for name, rows in zip(system.outputs, out_rows)}
+    arrays = numeric_arrays(system, vals)
+    outputs = {name: {g: arrays[(name, g)].reshape(-1) for g in OUTPUT_GROUPS}
+               for name in system.outputs}
     inputs = system.input_names
     for wheel, oname in system.tyre_forces.items():
         k_road = outputs[oname]["r"][inputs.index(wheel)]   # ∂F_tyre/∂r: the tyre stiffness
@@ -474,13 +510,15 @@ def from_system(system, params: Mapping[str, float], strict: bool = True) -> Lin
                 "no static equilibrium; give the tyre a vertical stiffness (a car tyre: "
                 f"about 2e5 N/m){hints}")
     positions = {}
-    for (k, p), v in zip(system.input_positions.items(), pos):
+    for k, p in system.input_positions.items():
         side = next((s for s in p if isinstance(s, str)), None)
-        positions[k] = (float(v[0]) if v else 0.0, side)
+        distance = arrays.get(("position", k))
+        positions[k] = (float(distance[0, 0]) if distance is not None else 0.0, side)
     try:
-        model = LinearModel(M, C, K, B_r, B_rdot, system.coordinate_names, inputs,
-                            gravity=np.asarray(G, float).reshape(-1), name=system.name,
-                            tyre_forces=None, input_positions=positions, params=params)
+        model = LinearModel(*(arrays[k] for k in ("M", "C", "K", "B_r", "B_rdot")),
+                            system.coordinate_names, inputs, gravity=arrays["G"].reshape(-1),
+                            name=system.name, tyre_forces=None, input_positions=positions,
+                            params=params, system=system)
     except ParameterError as e:
         raise ParameterError(f"{e}{hints}") from None
     for name, rows in outputs.items():
@@ -571,3 +609,4 @@ class NonlinearModel:
 
     def __repr__(self):
         return f"NonlinearModel({self.name!r}: coordinates {self.coordinates})"
+

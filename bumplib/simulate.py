@@ -395,7 +395,7 @@ def _check_tyre(model, wheel, oname, force, tk, stacklevel=4):
 
 def _discretisation(model, dt) -> Discretisation:
     """The model's FOH matrices for dt, cached on the (immutable) model itself."""
-    return model._cached(("discretisation", float(dt)), lambda: Discretisation(model, dt))
+    return model.cached(("discretisation", float(dt)), lambda: Discretisation(model, dt))
 
 
 def _assemble(model, disc, knots, tk, X, outputs, check_tyres):
@@ -1526,7 +1526,7 @@ def _plan(model, dt, columns):
             return ScanPlan(disc.A, disc.B, disc.Phi, disc.G1, disc.G2, np.eye(ns),
                             np.zeros((ns, m)), np.zeros((ns, m)), dt, default_block(ns))
         return ScanPlan.for_model(model, dt, columns)
-    return model._cached(key, build)
+    return model.cached(key, build)
 
 
 def _simulate_nonlinear(model: NonlinearModel, knots: Knots, n_steps, dt, x0,

@@ -23,9 +23,9 @@ Examples::
     cases = bl.sweeps.grid(speed=bl.kmh(np.arange(10, 55, 5)), scale=[0.5, 1, 1.5])
     res = bl.sweep(car, cases, outputs=["Z_ddot", "Z_a_ddot"], reducer=["peak", "a_w"],
                    t_end=10.0, left=prof["left"], right=prof["right"])
-    # many vehicles, one road: parameter columns + the symbolic system
+    # many vehicles, one road: parameter columns (the model keeps its symbolic system)
     stiff = bl.sweeps.grid(K_1L=[1.5e4, 1.8e4, 2.1e4], C_a=[1500.0, 2500.0])
-    res2 = bl.sweep(car, stiff, outputs=["Z_a_ddot"], t_end=10.0, system=vdm.system(),
+    res2 = bl.sweep(car, stiff, outputs=["Z_a_ddot"], t_end=10.0,
                     road=vd.road_inputs(car, "semi-sine"))
 
 (``bl.sweeps`` is this module; ``bl.sweep`` is its :func:`sweep` function.)
@@ -550,7 +550,7 @@ def model_stack(system, param_sets: Sequence[Mapping[str, float]], outputs=None)
     call of the cached, flat lambdified function for all sets (each entry evaluated on an
     array of the sets' parameter values); no LinearModel objects are built.
     """
-    from .numeric import OUTPUT_GROUPS, check_parameters, lambdified_flat
+    from .numeric import OUTPUT_GROUPS, check_parameters, lambdified
 
     names = [s.name for s in system.parameters]
     if isinstance(param_sets, pd.DataFrame):          # one column per parameter (fast)
@@ -575,7 +575,7 @@ def model_stack(system, param_sets: Sequence[Mapping[str, float]], outputs=None)
         r, i = np.argwhere(bad)[0]
         check_parameters(system, param_sets[r], warn=False)   # raises the precise message
         raise ValueError(f"parameter {names[i]!r} = {table[r, i]} of set {r} is invalid")
-    fn, layout = lambdified_flat(system)
+    fn, layout = lambdified(system)
     B = len(table)
     flat = np.empty((sum(r * c for _, (r, c) in layout), B))
     for i, v in enumerate(fn([table[:, j] for j in range(len(names))])):
@@ -989,7 +989,7 @@ def _available_cores() -> int:
 def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
           dt: float = 1e-3, left: Profile | None = None, right: Profile | None = None,
           profile: Profile | None = None, road: pd.DataFrame | None = None,
-          system=None, x0=None, x_start: float = 0.0, lead_time: float = 0.0,
+          x0=None, x_start: float = 0.0, lead_time: float = 0.0,
           chunk: int | None = None, workers: int | None = None,
           progress: bool | None = None, check_tyres: bool = True) -> pd.DataFrame:
     """Simulate many cases of one model and reduce each run to a few numbers.
@@ -997,13 +997,13 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
     Parameters
     ----------
     model : LinearModel
-        The vehicle (for parameter sweeps: the base vehicle; its ``params`` are the
-        defaults of every case).
+        The vehicle (for parameter sweeps: the base vehicle, built from its symbolic
+        system — every model of ``bumplib.models`` is; its ``params`` are the defaults of
+        every case, its ``system`` gives the matrices of the others).
     cases : DataFrame, dict of arrays or list of dicts, one row per case.  Columns:
         ``speed`` (m/s) with ``left``/``right``/``profile`` road layouts; ``left_scale``,
         ``right_scale``, ``scale`` (height factors, default 1); any other column is a model
-        parameter (SI) and needs ``system`` (the symbolic system the model came from, e.g.
-        ``bl.models.viet_dung_2025.system()``).  :func:`grid` builds full factorials.
+        parameter (SI).  :func:`grid` builds full factorials.
     outputs : column names as in :func:`bumplib.simulate` (e.g. ``["Z_ddot", "Z_a_ddot"]``);
         only these are computed and kept.
     reducer : name, function, list or dict of them; names: ``peak`` (max |y|), ``max``,
@@ -1044,11 +1044,16 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
     reducers = _reducers(reducer)
     param_cols = [c for c in df.columns if c not in ROAD_COLUMNS]
     base_params = {}
+    system = None
     if param_cols:
+        system = getattr(model, "system", None)
         if system is None:
             raise ValueError(f"columns {param_cols} are not road settings {ROAD_COLUMNS}, so "
-                             "they must be model parameters: pass system=<the symbolic "
-                             "system of the model>, e.g. bl.models.quarter_car.system()")
+                             "they must be model parameters, but the model has no symbolic "
+                             "system to take other parameter values from (it was built from "
+                             "matrices, or changed with replace()); build it from its "
+                             "system, e.g. bl.models.quarter_car.build(params), to sweep "
+                             "parameters")
         names = [s.name for s in system.parameters]
         unknown = [c for c in param_cols if c not in names]
         if unknown:

@@ -120,7 +120,7 @@ def test_a_model_cannot_go_stale(p):
         with pytest.raises(ValueError, match=r"in place.*immutable.*build\(p.replace\(k_s=.*"
                                              r"model.replace\(K=new_K\)"):
             change()
-    for name in ("K", "M", "gravity", "outputs"):
+    for name in ("K", "M", "gravity", "outputs", "params", "system"):
         with pytest.raises(AttributeError, match=f"cannot assign '{name}'.*immutable"):
             setattr(m, name, None)
     with pytest.raises(ValueError, match="in place"):
@@ -134,7 +134,11 @@ def test_a_model_cannot_go_stale(p):
     K2 = m.K.copy()
     K2[:, :] += p["k_s"] * np.array([[1.0, -1.0], [-1.0, 1.0]])
     replaced = m.replace(K=K2)
-    assert replaced.params is None and list(replaced.outputs) == list(m.outputs)
+    # the changed model no longer follows from its system and parameters
+    assert replaced.params is None and replaced.system is None
+    assert list(replaced.outputs) == list(m.outputs)
+    renamed = m.replace(name="renamed")                          # nothing else changed
+    assert renamed.params is m.params and renamed.system is m.system
     again = bl.simulate(replaced, road, 2.0, check_tyres=False)["z_s_ddot"].abs().max()
     assert after == pytest.approx(again, rel=1e-12) and abs(after / before - 1) > 0.05
     assert bl.simulate(m, road, 2.0, check_tyres=False)["z_s_ddot"].abs().max() == before
@@ -165,6 +169,9 @@ def test_models_and_systems_pickle_and_stay_immutable(p):
     with pytest.raises(ValueError, match="in place"):
         m.K[0, 0] = 1.0
     assert m.outputs["tyre_force"].static == pytest.approx((p["m_s"] + p["m_u"]) * 9.80665)
+    # the model keeps its system (pickled with it) and its parameters
+    assert dict(m.params) == dict(p) and m.system.name == "quarter car"
+    assert m.system.T == bl.models.quarter_car.system().T
     system = bl.models.quarter_car.system()
     with pytest.raises(AttributeError):
         system.T = 0

@@ -378,8 +378,7 @@ def test_sweep_parameters_and_grid(qc):
                                   speed=5.0, t_end=2.0)
     res = bl.sweep(qc, cases, outputs=["z_s_ddot"], reducer={"peak": "peak",
                                                              "p2p": lambda y, t: np.ptp(y, 1)},
-                   t_end=2.0, road=knots, system=bl.models.quarter_car.system(), workers=1,
-                   chunk=3)
+                   t_end=2.0, road=knots, workers=1, chunk=3)
     assert list(res.columns) == ["k_s", "c_s", "z_s_ddot_peak", "z_s_ddot_p2p",
                                  "min_tyre_force_N", "wheels_lifting"]
     p0 = bl.load_params("quarter_car")
@@ -418,7 +417,7 @@ def test_sweep_speeds_and_parameters_together(qc):
     cases = pd.DataFrame({"speed": [4.0, 4.0, 6.0], "k_s": [15e3, 25e3, 25e3]})
     prof = bl.roads.trapezoid(0.05, 0.3, 0.2, x0=0.7)
     res = bl.sweep(qc, cases, outputs=["z_s"], reducer="max", t_end=2.0, profile=prof,
-                   system=bl.models.quarter_car.system(), workers=1)
+                   workers=1)
     p0 = bl.load_params("quarter_car")
     for _, row in res.iterrows():
         m = bl.models.quarter_car.build(p0.replace(k_s=row.k_s))
@@ -489,12 +488,14 @@ def test_sweep_long_format_without_reducer(qc):
 
 def test_sweep_errors_say_what_to_do(qc, car):
     prof = bl.roads.half_sine(0.05, 1.0)
-    with pytest.raises(ValueError, match="system="):
-        bl.sweep(qc, {"speed": [5.0], "k_s": [1e4]}, outputs=["z_s"], t_end=1.0,
-                 profile=prof)
+    # a model built from matrices (or changed with replace) has no system to re-evaluate
+    with pytest.raises(ValueError, match=r"'k_s'\] are not road settings.*no symbolic "
+                                         r"system.*build\(params\)"):
+        bl.sweep(qc.replace(K=2 * qc.K), {"speed": [5.0], "k_s": [1e4]}, outputs=["z_s"],
+                 t_end=1.0, profile=prof)
     with pytest.raises(ValueError, match="neither road settings"):
         bl.sweep(qc, {"speed": [5.0], "k_x": [1e4]}, outputs=["z_s"], t_end=1.0,
-                 profile=prof, system=bl.models.quarter_car.system())
+                 profile=prof)
     with pytest.raises(KeyError, match="unknown output"):
         bl.sweep(qc, {"speed": [5.0]}, outputs=["nope"], t_end=1.0, profile=prof)
     with pytest.raises(ValueError, match="unknown reducer"):
@@ -660,9 +661,8 @@ def test_parameter_sweeps_check_every_set(qc):
     """What from_system checks for one parameter set, a parameter sweep checks for all of
     them before any work: one warning per implausible parameter (counting the sets), a
     singular set named by its case, and dt against the stiffest set's fastest mode."""
-    system = bl.models.quarter_car.system()
     hump = bl.roads.half_sine(0.05, 1.0, x0=0.5)
-    kw = dict(outputs=["z_s"], t_end=1.0, profile=hump, system=system, check_tyres=False)
+    kw = dict(outputs=["z_s"], t_end=1.0, profile=hump, check_tyres=False)
     with pytest.warns(bl.PlausibilityWarning) as rec:
         bl.sweep(qc, {"speed": 5.0, "m_s": [400.0, 4e5, 3e5]}, **kw)   # speed broadcast
     text = [str(w.message) for w in rec]
