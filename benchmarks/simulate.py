@@ -29,7 +29,6 @@ Timings are noisy on a shared machine; the numbers are medians/best of a few run
 """
 from __future__ import annotations
 
-import importlib
 import os
 import resource
 import subprocess
@@ -45,10 +44,13 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 
 import bumplib as bl  # noqa: E402
-
-sw = importlib.import_module("bumplib.sweeps")
-
-S = importlib.import_module("bumplib.simulate")
+from bumplib.discretisation import output_rows, state_space  # noqa: E402
+from bumplib.grid_road import grid_road  # noqa: E402
+from bumplib.knots import Knots  # noqa: E402
+from bumplib.road_batch import road_batch  # noqa: E402
+from bumplib.scan_plan import ScanPlan  # noqa: E402
+from bumplib.simulation import simulate_reference  # noqa: E402
+from bumplib.workers import available_cores  # noqa: E402
 
 T_END, DT = 10.0, 1e-3
 OUTPUTS = ["Z_ddot", "Z_a_ddot"]
@@ -102,9 +104,9 @@ def timeit(f, repeat=7, number=1):
 
 def accelerations(model, X, knots, tk):
     """Z_ddot, Z_a_ddot from states x = [q, q̇ − E r] (same ṙ convention as bl.simulate)."""
-    road = S.grid_road(S.Knots(knots.index.to_numpy(float), knots.to_numpy(float)),
-                       tk.size - 1, DT)
-    Cy, Dy, Dd = S.output_rows(model, OUTPUTS)
+    road = grid_road(Knots(knots.index.to_numpy(float), knots.to_numpy(float)), tk.size - 1,
+                     DT)
+    Cy, Dy, Dd = output_rows(model, OUTPUTS)
     return X @ Cy.T + road.s[0] @ Dy.T + road.rdot()[0] @ Dd.T
 
 
@@ -115,7 +117,7 @@ def single(model, left, right):
     V = 30 / 3.6
     knots = bl.roads.wheel_inputs(model, left, right, speed=V, t_end=T_END, dt=DT)
     tk = np.arange(int(round(T_END / DT)) + 1) * DT
-    A, B, E = S.state_space(model)
+    A, B, E = state_space(model)
     tkn, vkn = knots.index.to_numpy(float), knots.to_numpy(float)
     dv = np.diff(vkn, axis=0)
     span = np.diff(tkn)
@@ -138,7 +140,7 @@ def single(model, left, right):
         raise RuntimeError(sol.message)
     # reference: scipy.signal.lsim, first-order hold on the grid (knots are the grid here)
     on_grid = np.allclose(tkn, tk) if tkn.size == tk.size else False
-    u_grid = S._right_values(tkn, vkn, tk)
+    u_grid = Knots(tkn, vkn).right(tk)[0]
     ns = A.shape[0]
     _, _, X_ref = signal.lsim((A, B, np.eye(ns), np.zeros((ns, B.shape[1]))), u_grid, tk,
                               X0=x0, interp=True)
@@ -160,8 +162,8 @@ def single(model, left, right):
     note = "" if on_grid else "(reference lsim samples the knots on the grid)"
     report("single: accel error ours vs RK45", f"{e_ours:.1e}", "<= RK45's", e_ours <= e_rk,
            "rel", f"RK45 {e_rk:.1e} {note}")
-    ref_loop = timeit(lambda: S.simulate_reference(model, knots, t_end=T_END, dt=DT,
-                                                   outputs=OUTPUTS), repeat=2)[0]
+    ref_loop = timeit(lambda: simulate_reference(model, knots, t_end=T_END, dt=DT,
+                                                 outputs=OUTPUTS), repeat=2)[0]
     report("single: reference loop (info)", f"{ref_loop * 1e3:.1f}", None, None, "ms",
            f"blocked scan is {ref_loop / med:.0f}x faster")
     return knots
@@ -183,7 +185,7 @@ def timed(f):
 def sweep_rates(name, run, n, peak_sims):
     """Sims/s of ``run(workers)`` in one process and on all cores (best of 3 each)."""
     rates, res = {}, None
-    for label, workers in (("1 process", 1), ("all cores", sw._available_cores())):
+    for label, workers in (("1 process", 1), ("all cores", available_cores())):
         best = np.inf
         for _ in range(3):                  # best of 3 (shared machine)
             t = time.perf_counter()
@@ -210,14 +212,14 @@ def batch_roads(model, left, right, peak_sims):
     report("roads x1000: same, counting x <- Phi x + G u", f"{frac * (ns + 2 * m) / ns:.0%}",
            None, None, "", f"(2 N ns (ns + 2m) per run, {m} inputs at both interval ends)")
     # where the time goes: the road inputs alone, built chunk by chunk as bl.sweep does
-    L = S._plan(model, DT, OUTPUTS).L
+    L = ScanPlan.for_model(model, DT, OUTPUTS).L
 
     def roads_only():
         for i in range(0, len(cases), 64):
             part = cases.iloc[i:i + 64]
-            sw.road_batch(model, left, right, speed=part["speed"].to_numpy(), t_end=T_END,
-                          dt=DT, left_scale=part["left_scale"].to_numpy(),
-                          right_scale=part["right_scale"].to_numpy(), block=L)
+            road_batch(model, left, right, speed=part["speed"].to_numpy(), t_end=T_END,
+                       dt=DT, left_scale=part["left_scale"].to_numpy(),
+                       right_scale=part["right_scale"].to_numpy(), block=L)
     per_run = min(timed(roads_only) for _ in range(3)) / len(cases)
     one = 1.0 / rates["1 process"]
     report("roads x1000: building the road inputs alone", f"{per_run * 1e6:.0f}", None, None,

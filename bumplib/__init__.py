@@ -29,7 +29,7 @@ from .numeric import LinearModel, NonlinearModel, ParameterError
 from .params import Params, load_params
 from .plausibility import PlausibilityWarning
 from .roads import kmh
-from .simulate import TimeStepWarning, WheelLiftWarning, simulate
+from .simulation import TimeStepWarning, WheelLiftWarning, simulate
 from .sweeps import sweep  # the function; the batch machinery is bumplib.sweeps
 
 __version__ = "0.1.0"

@@ -3,7 +3,7 @@
 Symbolic systems are lambdified once (``cse=True``, :func:`lambdified`) and cached per
 system, so building a model for a new parameter set costs one call of the generated
 function — with numbers for one model (:func:`from_system`) or with arrays of values for a
-stack of models (:func:`bumplib.sweeps.model_stack`); :func:`numeric_arrays` is that call.
+stack of models (:func:`bumplib.stacks.model_stack`); :func:`numeric_arrays` is that call.
 A model built from a system keeps it (``model.system``) and its parameter set
 (``model.params``), so a parameter sweep needs nothing else.
 
@@ -25,6 +25,7 @@ import pandas as pd
 import scipy.linalg as sla
 
 from . import plausibility
+from .discretisation import state_matrix
 from .plausibility import ParameterError, PlausibilityWarning  # noqa: F401 (public here)
 
 OUTPUT_GROUPS = ("q", "q_dot", "q_ddot", "r", "r_dot")
@@ -280,10 +281,8 @@ class LinearModel:
         return sla.cho_solve(self._chol, Y)
 
     def state_matrix(self) -> np.ndarray:
-        n = len(self.coordinates)
-        MinvK = sla.cho_solve(self._chol, self.K)
-        MinvC = sla.cho_solve(self._chol, self.C)
-        return np.block([[np.zeros((n, n)), np.eye(n)], [-MinvK, -MinvC]])
+        """``A = [[0, I], [−M⁻¹K, −M⁻¹C]]`` of ``ẋ = A x + B r``, x = [q, q̇ − M⁻¹B_rdot r]."""
+        return state_matrix(self)
 
     def modes(self) -> pd.DataFrame:
         """Damped modes: natural frequency |λ|/2π, damped frequency Im λ/2π, damping ratio.

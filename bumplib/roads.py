@@ -492,7 +492,8 @@ def wheel_tracks(model, left=None, right=None, profile=None):
     return out
 
 
-def _finite_geometry(x_start, lead_time, t_end=None):
+def check_geometry(x_start, lead_time, t_end=None):
+    """Refuse a non-finite start position (m), lead time or duration (s) of a drive."""
     for name, v in (("x_start", x_start), ("lead_time", lead_time), ("t_end", t_end)):
         if v is not None and not math.isfinite(float(v)):
             raise ValueError(f"{name} must be a finite number (m or s), got {v!r}")
@@ -522,7 +523,7 @@ def wheel_inputs(model, left: Profile | None = None, right: Profile | None = Non
     V = check_speed(speed)
     if not (dt > 0 and math.isfinite(dt)):
         raise ValueError(f"dt must be a positive time step in s, got {dt!r}")
-    _finite_geometry(x_start, lead_time, t_end)
+    check_geometry(x_start, lead_time, t_end)
     tracks = {name: (a, prof) for name, a, side, prof in wheel_tracks(model, left, right,
                                                                        profile)}
     if t_end is None:
@@ -598,6 +599,6 @@ def speed_loss(v0: float, height: float, g: float = STANDARD_GRAVITY) -> float:
 
 
 __all__ = ["MAX_PLAUSIBLE_SPEED", "Placed", "Profile", "Roughness", "Shape", "arc_radius",
-           "check_speed", "circular_arc", "flat", "flat_top", "half_sine", "haversine",
-           "iso8608", "iso8608_psd", "kmh", "ramp", "rectangle", "sequence", "speed_at_top",
-           "speed_loss", "step", "trapezoid", "wheel_inputs", "wheel_tracks"]
+           "check_geometry", "check_speed", "circular_arc", "flat", "flat_top", "half_sine",
+           "haversine", "iso8608", "iso8608_psd", "kmh", "ramp", "rectangle", "sequence",
+           "speed_at_top", "speed_loss", "step", "trapezoid", "wheel_inputs", "wheel_tracks"]

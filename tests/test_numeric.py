@@ -179,6 +179,35 @@ def test_models_and_systems_pickle_and_stay_immutable(p):
         system.outputs["extra"] = 0
 
 
+def test_one_model_and_a_stack_are_evaluated_by_one_lambdified_function(p):
+    """from_system and model_stack call the same lambdified system: a stack of parameter
+    sets holds each set's own model (to rounding: numbers in, or arrays in)."""
+    from bumplib.stacks import model_stack
+
+    m = bl.models.viet_dung_2025.build(bl.load_params("viet_dung_2025"))
+    assert m.system is bl.models.viet_dung_2025.system() and m.params is not None
+    sets = {"K_1L": [1.5e4, 2.2e4], "C_a": [1500.0, 2600.0], "a_1": [1.2, 1.4]}
+    stack = model_stack(m, sets)
+    assert len(stack) == 2 and list(stack.outputs) == list(m.outputs)
+    for i in range(2):
+        one = bl.models.viet_dung_2025.build(m.params.replace(**{k: v[i] for k, v in
+                                                                 sets.items()}))
+        for a in ("M", "C", "K", "B_r", "B_rdot", "gravity"):
+            np.testing.assert_allclose(getattr(stack, a)[i], getattr(one, a), rtol=1e-14,
+                                       atol=0)
+        for name, out in one.outputs.items():
+            for g, row in out.rows.items():
+                np.testing.assert_allclose(stack.outputs[name].rows[g][i], row, rtol=1e-14,
+                                           atol=1e-300)
+            assert stack.outputs[name].static[i] == pytest.approx(out.static, rel=1e-12)
+    with pytest.raises(ParameterError, match=r"unknown parameter\(s\) \['k_x'\]"):
+        model_stack(m, {"k_x": [1.0]})
+    with pytest.raises(ParameterError, match="'K_1L' is a stiffness and must be >= 0"):
+        model_stack(m, {"K_1L": [1e4, -1.0]})
+    with pytest.raises(ValueError, match="no symbolic system"):
+        model_stack(m.replace(K=m.K.copy()), {"K_1L": [1e4]})
+
+
 def test_every_shipped_parameter_set_builds_without_warnings():
     """The ranges are generous: no shipped parameter set (nor the printed Atepor set, nor
     Viet Dung's soft seat) is called implausible."""

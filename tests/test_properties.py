@@ -25,7 +25,7 @@ from hypothesis import strategies as st
 from scipy.integrate import simpson, solve_ivp
 
 import bumplib as bl
-from bumplib.simulate import state_space
+from bumplib.discretisation import state_space
 
 DT = 1e-3
 MODELS = {"quarter car": bl.models.quarter_car, "8-DoF car": bl.models.viet_dung_2025}

@@ -9,7 +9,7 @@ import scipy.linalg as sla
 from scipy.integrate import simpson, solve_ivp
 
 import bumplib as bl
-from bumplib.simulate import WheelLiftWarning, simulate_reference
+from bumplib.simulation import WheelLiftWarning, simulate_reference
 
 
 @pytest.fixture(scope="module")

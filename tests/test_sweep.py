@@ -5,7 +5,6 @@ relative (per column, relative to the column's largest value), including rectang
 (steps -> damper impulses), knots between grid points and steps at grid points.  No timing
 assertions here: the speed is measured by ``benchmarks/simulate.py``.
 """
-import importlib
 import os
 import re
 import warnings
@@ -13,58 +12,20 @@ import warnings
 import numpy as np
 import pandas as pd
 import pytest
+from fast_paths import close, compare, full_car, scaled_layout
 
 import bumplib as bl
-
-S = importlib.import_module("bumplib.simulate")
-SW = importlib.import_module("bumplib.sweeps")
-
-RTOL = 1e-10
-
-
-def close(a, b, rtol=RTOL):
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    assert a.shape == b.shape
-    scale = np.maximum(np.abs(b).max(axis=0), 1e-300)
-    err = (np.abs(a - b).max(axis=0) / scale).max()
-    assert err <= rtol, f"relative error {err:.3g} > {rtol:g}"
+from bumplib import workers
+from bumplib.grid_road import grid_road
+from bumplib.knots import Knots
+from bumplib.road_batch import grid_road_knots, road_batch, simulate_roads
+from bumplib.simulation import simulate_reference
+from bumplib.stacks import model_stack, simulate_models
 
 
 @pytest.fixture(scope="module")
 def qc():
     return bl.models.quarter_car.build(bl.load_params("quarter_car"))
-
-
-def full_car():
-    """8-DoF car + seat (Viet Dung 2025 Tab. 1 values) written directly in numpy."""
-    Mb, Jx, Jy, ma, mu = 1650.0, 600.0, 3000.0, 100.0, 45.0
-    ks, cs, kt, ct, ka, ca = 18e3, 1500.0, 220e3, 800.0, 1200.0, 2500.0
-    a1, a2, b1, b2, rx, ry = 1.3, 1.5, 0.92, 0.94, 0.65, 0.3
-    n = 8
-    K, C = np.zeros((n, n)), np.zeros((n, n))
-    for w, (x, y) in enumerate([(-a1, -b1), (-a1, b2), (a2, -b1), (a2, b2)]):
-        g = np.zeros(n)
-        g[[0, 1, 2, 3 + w]] = [1, x, y, -1]
-        K += ks * np.outer(g, g)
-        C += cs * np.outer(g, g)
-        K[3 + w, 3 + w] += kt
-        C[3 + w, 3 + w] += ct
-    g = np.zeros(n)
-    g[[0, 1, 2, 7]] = [-1, rx, ry, 1]
-    K += ka * np.outer(g, g)
-    C += ca * np.outer(g, g)
-    B_r, B_rd = np.zeros((n, 4)), np.zeros((n, 4))
-    for w in range(4):
-        B_r[3 + w, w], B_rd[3 + w, w] = kt, ct
-    model = bl.LinearModel(
-        np.diag([Mb, Jy, Jx, mu, mu, mu, mu, ma]), C, K, B_r, B_rd,
-        ["Z", "theta", "phi", "Z_1L", "Z_1R", "Z_2L", "Z_2R", "Z_a"],
-        ["q_1L", "q_1R", "q_2L", "q_2R"],
-        input_positions={"q_1L": (0.0, "left"), "q_1R": (0.0, "right"),
-                         "q_2L": (2.8, "left"), "q_2R": (2.8, "right")})
-    model.add_output("tyre_1L", q=-kt * np.eye(n)[3], q_dot=-ct * np.eye(n)[3],
-                     r=kt * np.eye(4)[0], r_dot=ct * np.eye(4)[0])
-    return model
 
 
 @pytest.fixture(scope="module")
@@ -73,46 +34,7 @@ def car():
 
 
 # --------------------------------------------------------------------------------------------
-# the blocked scan itself
-
-@pytest.mark.parametrize("shape", [(6, 6), (3, 6, 6)])
-def test_linear_scan_matches_loop(shape):
-    rng = np.random.default_rng(0)
-    F = rng.normal(size=shape)
-    F /= 1.05 * np.abs(np.linalg.eigvals(F)).max(axis=-1)[..., None, None]   # stable
-    w = rng.normal(size=(3, 777, 6))
-    x0 = rng.normal(size=(3, 6))
-    X = S.linear_scan(F, w, x0)
-    ref = np.empty_like(X)
-    ref[:, 0] = x0
-    Fb = np.broadcast_to(F, (3, 6, 6))
-    for k in range(777):
-        ref[:, k + 1] = np.einsum("bij,bj->bi", Fb, ref[:, k]) + w[:, k]
-    close(X.reshape(-1, 6), ref.reshape(-1, 6))
-
-
-def test_recursion_equals_reference_loop():
-    rng = np.random.default_rng(1)
-    Phi = np.eye(4) + 0.01 * rng.normal(size=(4, 4))
-    u = rng.normal(size=(3000, 4))
-    close(S.recursion(Phi, u, np.ones(4)), S.recursion_reference(Phi, u, np.ones(4)))
-
-
-# --------------------------------------------------------------------------------------------
 # bl.simulate (fast) against the reference loop
-
-def compare(model, knots, t_end, dt=1e-3, outputs=None, x0=None):
-    with np.errstate(all="ignore"):
-        fast = bl.simulate(model, knots, t_end=t_end, dt=dt, outputs=outputs, x0=x0,
-                           check_tyres=False)
-        ref = S.simulate_reference(model, knots, t_end=t_end, dt=dt, outputs=outputs, x0=x0,
-                                   check_tyres=False)
-    assert list(fast.columns) == list(ref.columns)
-    # bit-equal by construction: both indexes are np.arange(n_steps + 1) * dt
-    np.testing.assert_array_equal(fast.index, ref.index)
-    close(fast, ref)
-    return fast
-
 
 def test_rectangle_bump_between_grid_points(qc):
     road = bl.roads.rectangle(0.05, 0.3, x0=1.0003)          # steps off the grid
@@ -145,57 +67,22 @@ def test_full_car_trapezoids_and_half_sines(car):
     compare(car, knots, 3.0, outputs=["Z_ddot", "Z_a_ddot", "phi", "tyre_1L"])
 
 
-def rough_knots(model, t_end, dt=1e-3, seed=6):
-    """Knots of a rough road on every wheel (each track a random walk, 1 mm steps)."""
-    t = np.arange(int(round(t_end / dt)) + 1) * dt
-    walk = np.cumsum(np.random.default_rng(seed).normal(size=(t.size, 4)), axis=0) * 1e-3
-    return pd.DataFrame(walk, index=t, columns=model.inputs)
-
-
-@pytest.mark.parametrize("road, joint", [("rough", True), ("bumps", False)])
-def test_one_road_all_inputs_in_one_product_or_one_per_input(car, road, joint, monkeypatch):
-    """The single-road scan multiplies all wheels' samples at once on a rough road and
-    wheel by wheel over separate bumps; both are exact."""
-    if road == "rough":
-        knots = rough_knots(car, 1.5)
-    else:
-        knots = bl.roads.wheel_inputs(car, bl.roads.half_sine(0.1, 2.0, x0=2.0),
-                                      bl.roads.half_sine(0.15, 2.0, x0=6.0), speed=8.0,
-                                      t_end=1.5, dt=1e-3)
-    chosen, decide = [], S._all_inputs_at_once
-
-    def spy(act):
-        chosen.append(decide(act))
-        return chosen[-1]
-    monkeypatch.setattr(S, "_all_inputs_at_once", spy)
-    compare(car, knots, 1.5, outputs=["Z_ddot", "Z_a_ddot", "theta_dot", "tyre_1L"])
-    assert chosen == [joint]
-
-
 # --------------------------------------------------------------------------------------------
 # batches of roads
-
-def scaled_layout(c_left, c_right):
-    left = bl.roads.trapezoid(0.1 * c_left, 0.8, 0.4, initial_step=0.02 * c_left, x0=3.0) + \
-        bl.roads.rectangle(0.06 * c_left, 0.5, x0=8.0)
-    right = bl.roads.trapezoid(0.15 * c_right, 0.8, 0.4, initial_step=0.02 * c_right,
-                               x0=4.5)
-    return left, right
-
 
 def test_road_batch_equals_wheel_inputs_for_piecewise_linear_roads(car):
     speeds = np.array([30 / 3.6, 7.1234, 9.87654])
     cl, cr = np.array([1.0, 0.7, 1.2]), np.array([1.0, 1.1, 0.5])
     left, right = scaled_layout(1.0, 1.0)
-    road = SW.road_batch(car, left, right, speed=speeds, left_scale=cl, right_scale=cr,
+    road = road_batch(car, left, right, speed=speeds, left_scale=cl, right_scale=cr,
                          t_end=3.0)
     outs = ["Z_ddot", "Z_a_ddot", "q_1L", "q_2R", "tyre_1L"]
-    Y = SW.simulate_roads(car, road, outs)
+    Y = simulate_roads(car, road, outs)
     assert Y.shape == (3, 3001, len(outs))
     for b in range(3):
         knots = bl.roads.wheel_inputs(car, *scaled_layout(cl[b], cr[b]), speed=speeds[b],
                                       t_end=3.0)
-        ref = S.simulate_reference(car, knots, t_end=3.0, outputs=outs, check_tyres=False)
+        ref = simulate_reference(car, knots, t_end=3.0, outputs=outs, check_tyres=False)
         close(Y[b], ref)
 
 
@@ -205,19 +92,19 @@ def test_road_batch_half_sines_exact_for_its_own_knots(car):
     vd_right = bl.roads.sequence(bl.roads.half_sine(0.15, 2.0).components[0].shape,
                                  [15.0, 27.0])
     speeds = np.array([30 / 3.6, 8.1, 9.3])
-    road = SW.road_batch(car, vd_left, vd_right, speed=speeds, right_scale=[1, 0.5, 1.3],
+    road = road_batch(car, vd_left, vd_right, speed=speeds, right_scale=[1, 0.5, 1.3],
                          t_end=5.0)
     outs = ["Z_ddot", "Z_a_ddot"]
-    Y = SW.simulate_roads(car, road, outs)
+    Y = simulate_roads(car, road, outs)
     for b in range(3):
-        own = SW.grid_road_knots(road, b, car.inputs)
-        close(Y[b], S.simulate_reference(car, own, t_end=5.0, outputs=outs))
+        own = grid_road_knots(road, b, car.inputs)
+        close(Y[b], simulate_reference(car, own, t_end=5.0, outputs=outs))
         # wheel_inputs also puts knots on the other wheels' breakpoints: O(dt²) apart
         right = bl.roads.sequence(
             bl.roads.half_sine(0.15 * [1, 0.5, 1.3][b], 2.0).components[0].shape,
             [15.0, 27.0])
         knots = bl.roads.wheel_inputs(car, vd_left, right, speed=speeds[b], t_end=5.0)
-        close(Y[b], S.simulate_reference(car, knots, t_end=5.0, outputs=outs), rtol=1e-4)
+        close(Y[b], simulate_reference(car, knots, t_end=5.0, outputs=outs), rtol=1e-4)
 
 
 @pytest.mark.parametrize("block", [8, 64])
@@ -234,7 +121,7 @@ def test_road_batch_samples_are_the_profile_heights(car, block):
     speeds = np.array([5.0, 6.1234, 8.7654])
     cl, cr = np.array([1.0, 0.6, 1.3]), np.array([0.9, 1.0, 1.2])
     t_end, dt, x_start = 1.3, 1e-3, 0.45                        # cuts bumps at both ends
-    road = SW.road_batch(car, left, right, speed=speeds, left_scale=cl, right_scale=cr,
+    road = road_batch(car, left, right, speed=speeds, left_scale=cl, right_scale=cr,
                          t_end=t_end, x_start=x_start, block=block)
     t = np.arange(road.n_steps + 1) * dt
     for b, V in enumerate(speeds):
@@ -254,9 +141,9 @@ def test_road_batch_samples_are_the_profile_heights(car, block):
 def test_sweep_of_roads_whose_bumps_lie_beyond_t_end(car):
     """No block rows at all: the car stays at rest, the peak is +0.0, no lift."""
     far = bl.roads.half_sine(0.1, 2.0, x0=500.0)
-    road = SW.road_batch(car, far, far, speed=[5.0, 6.0], t_end=2.0)
+    road = road_batch(car, far, far, speed=[5.0, 6.0], t_end=2.0)
     assert road.rows.X.shape == (0, road.rows.L)
-    assert np.all(SW.simulate_roads(car, road, ["Z_ddot"]) == 0.0)
+    assert np.all(simulate_roads(car, road, ["Z_ddot"]) == 0.0)
     vd = bl.models.viet_dung_2025.build(bl.load_params("viet_dung_2025"))   # with gravity
     res = bl.sweep(vd, {"speed": [5.0, 6.0]}, outputs=["Z_ddot"], t_end=2.0, left=far,
                    right=far)
@@ -271,60 +158,25 @@ def test_block_rows_with_road_rate_outputs(car, t_end):
     vd = bl.roads.sequence(bl.roads.half_sine(0.1, 0.7).components[0].shape, [0.9, 1.62])
     right = bl.roads.rectangle(0.04, 0.33, x0=2.0001) + bl.roads.haversine(0.05, 0.6, x0=3.1)
     speeds = np.array([5.0, 6.25, 7.777])
-    road = SW.road_batch(car, vd, right, speed=speeds, t_end=t_end, x_start=1.0)
+    road = road_batch(car, vd, right, speed=speeds, t_end=t_end, x_start=1.0)
     assert np.all(road.s0[:, 0] > 0)                      # the run starts on a bump
     outs = ["tyre_1L", "Z_1L_ddot", "Z_2R_ddot", "Z_a_ddot"]
     x0 = np.random.default_rng(5).normal(size=16) * 1e-3
-    Y = SW.simulate_roads(car, road, outs, x0=x0)
+    Y = simulate_roads(car, road, outs, x0=x0)
     for b in range(3):
-        own = SW.grid_road_knots(road, b, car.inputs)
-        close(Y[b], S.simulate_reference(car, own, t_end=t_end, outputs=outs, x0=x0,
+        own = grid_road_knots(road, b, car.inputs)
+        close(Y[b], simulate_reference(car, own, t_end=t_end, outputs=outs, x0=x0,
                                          check_tyres=False))
-
-
-def test_block_rows_merge_sums_shared_blocks_and_checks_order():
-    L, B, m, nb = 4, 2, 2, 3
-    X = np.arange(16.0).reshape(4, L)
-    rows = S.BlockRows.merge(L, B, m, nb, [(np.array([1, 0]), np.array([0, 0]),
-                                            np.array([2, 2]), X[:2]),
-                                           (np.array([1, 1]), np.array([0, 1]),
-                                            np.array([2, 0]), X[2:])])
-    assert rows.X.shape == (3, L)
-    dense = rows.dense((B, nb * L - 1, m))
-    # bit-equal by construction: integer-valued floats, one addition per shared block
-    np.testing.assert_array_equal(dense[1, 8:11, 0], (X[0] + X[2])[:3])
-    np.testing.assert_array_equal(dense[0, 8:11, 0], X[1][:3])
-    np.testing.assert_array_equal(dense[1, 0:4, 1], X[3])
-    with pytest.raises(ValueError, match="sorted"):
-        S.BlockRows(L, B, m, nb, [1, 0], [0, 0], [0, 0], X[:2])
-
-
-def test_outputs_reduced_in_cache_sized_groups_equal_the_whole_batch(car):
-    left, right = scaled_layout(1.0, 1.0)
-    vd = bl.roads.sequence(bl.roads.half_sine(0.1, 2.0).components[0].shape, [4.0, 9.0])
-    road = SW.road_batch(car, vd, right, speed=[6.0, 7.0, 8.0, 9.0, 10.0], t_end=2.5)
-    plan = S._plan(car, 1e-3, ["Z_ddot", "Z_a_ddot"])
-    whole = S._scan_rows(plan, road)
-    got = np.full(whole.shape, np.nan)
-
-    def consume(b0, b1, y):
-        got[b0:b1] = y
-    S._scan_rows(plan, road, consume=consume, cache_bytes=1.0)    # one road per group
-    # not bit-equal: a BLAS kernel with FMA may round a row differently when the product
-    # has a different number of rows (BLAS promises nothing else), so 1e-12 relative
-    close(got.reshape(-1, 2), whole.reshape(-1, 2), rtol=1e-12)
-    dense = S.GridRoad(road.s.copy(), road.dt, road.rdot_end, road.events)
-    close(whole.reshape(-1, 2), S.scan_outputs(plan, dense).reshape(-1, 2), rtol=1e-12)
 
 
 def test_simulate_roads_with_initial_state(car):
     left, right = scaled_layout(1.0, 1.0)
-    road = SW.road_batch(car, left, right, speed=[7.0, 8.0], t_end=2.0)
+    road = road_batch(car, left, right, speed=[7.0, 8.0], t_end=2.0)
     x0 = np.random.default_rng(3).normal(size=16) * 1e-2
-    Y = SW.simulate_roads(car, road, ["Z", "Z_dot", "Z_a_ddot"], x0=x0)
+    Y = simulate_roads(car, road, ["Z", "Z_dot", "Z_a_ddot"], x0=x0)
     for b, V in enumerate([7.0, 8.0]):
         knots = bl.roads.wheel_inputs(car, left, right, speed=V, t_end=2.0)
-        ref = S.simulate_reference(car, knots, t_end=2.0, outputs=["Z", "Z_dot", "Z_a_ddot"],
+        ref = simulate_reference(car, knots, t_end=2.0, outputs=["Z", "Z_dot", "Z_a_ddot"],
                                    x0=x0)
         close(Y[b], ref)
 
@@ -333,21 +185,45 @@ def test_simulate_roads_with_initial_state(car):
 # batches of parameter sets
 
 def test_parameter_batch_matches_each_model(qc):
-    system = bl.models.quarter_car.system()
     p0 = bl.load_params("quarter_car")
     rng = np.random.default_rng(4)
     psets = [p0.replace(k_s=p0["k_s"] * f1, c_t=p0["c_t"] * f2)
              for f1, f2 in rng.uniform(0.5, 1.5, (4, 2))]
     knots = bl.roads.wheel_inputs(qc, profile=bl.roads.rectangle(0.05, 0.3, x0=1.0003),
                                   speed=7.1234, t_end=2.0)
-    road = SW._road_from_knots(qc, knots, 2000, 1e-3)
-    outs = ["z_s_ddot", "tyre_force", "suspension_deflection"]
-    plan = SW.plan_stack(SW.model_stack(system, psets, outs), 1e-3, outs)
-    Y = SW.simulate_models(plan, road)
+    road = grid_road(Knots.of(qc, knots, 1e-3), 2000, 1e-3)
+    outs = ["z_s_ddot", "tyre_force", "suspension_deflection", "z_s_dot"]
+    # the model's own system, for full sets (as here) or only the changed columns
+    stack = model_stack(qc, psets, outs)
+    changed = model_stack(qc, pd.DataFrame({k: [p[k] for p in psets] for k in ("k_s", "c_t")}),
+                          outs)
+    for a in ("M", "C", "K", "B_r", "B_rdot", "gravity"):
+        # bit-equal by construction: the same lambdified function of the same numbers
+        np.testing.assert_array_equal(getattr(stack, a), getattr(changed, a))
+    Y = simulate_models(stack, road, outs)
     for b, p in enumerate(psets):
-        ref = S.simulate_reference(bl.models.quarter_car.build(p), knots, t_end=2.0,
-                                   outputs=outs, check_tyres=False)
-        close(Y[b], ref)
+        one = bl.models.quarter_car.build(p)
+        close(Y[b], simulate_reference(one, knots, t_end=2.0, outputs=outs, check_tyres=False))
+        # the preload of each set, as its own model has it
+        assert stack.outputs["tyre_force"].static[b] == pytest.approx(
+            one.outputs["tyre_force"].static, rel=1e-12)
+    close(simulate_models(stack, road, outs, models=[3, 1]).reshape(-1, 4),
+          Y[[3, 1]].reshape(-1, 4), rtol=1e-12)
+
+
+def test_parameter_sweep_keeps_outputs_added_to_the_model():
+    """An output added with add_output (not part of the system) is the same in every set."""
+    m = bl.models.quarter_car.build(bl.load_params("quarter_car")).replace(name="qc")
+    m.add_output("lift", q=[1.0, 0.0], q_dot=[0.0, 0.5])
+    knots = bl.roads.wheel_inputs(m, profile=bl.roads.half_sine(0.05, 1.0, x0=0.5),
+                                  speed=5.0, t_end=2.0)
+    res = bl.sweep(m, {"k_s": [1.5e4, 2.5e4]}, outputs=["lift"], reducer="max", t_end=2.0,
+                   road=knots, check_tyres=False, workers=1)
+    for k_s, got in zip([1.5e4, 2.5e4], res["lift_max"]):
+        other = bl.models.quarter_car.build(m.params.replace(k_s=k_s))
+        other.add_output("lift", q=[1.0, 0.0], q_dot=[0.0, 0.5])
+        one = bl.simulate(other, knots, t_end=2.0, outputs=["lift"], check_tyres=False)
+        assert got == pytest.approx(one["lift"].max(), rel=1e-10)
 
 
 # --------------------------------------------------------------------------------------------
@@ -373,7 +249,7 @@ def test_sweep_roads_tidy_frame_equals_single_runs(car):
 
 
 def test_sweep_parameters_and_grid(qc):
-    cases = SW.grid(k_s=[15e3, 25e3], c_s=[1000.0, 2000.0])
+    cases = bl.sweeps.grid(k_s=[15e3, 25e3], c_s=[1000.0, 2000.0])
     knots = bl.roads.wheel_inputs(qc, profile=bl.roads.half_sine(0.05, 1.0, x0=0.5),
                                   speed=5.0, t_end=2.0)
     res = bl.sweep(qc, cases, outputs=["z_s_ddot"], reducer={"peak": "peak",
@@ -460,7 +336,7 @@ def test_sweep_in_threads_where_fork_is_missing(car, monkeypatch):
     cases = pd.DataFrame({"speed": np.linspace(5, 10, 7)})
     kw = dict(outputs=["Z_a_ddot"], t_end=2.0, left=left, right=right, chunk=2)
     one = bl.sweep(car, cases, workers=1, **kw)
-    monkeypatch.setattr(SW, "_fork_ok", lambda: False)
+    monkeypatch.setattr(workers, "can_fork", lambda: False)
     pd.testing.assert_frame_equal(one, bl.sweep(car, cases, workers=2, **kw), rtol=1e-12)
 
 
@@ -504,16 +380,7 @@ def test_sweep_errors_say_what_to_do(qc, car):
     with pytest.raises(ValueError, match="road layout"):
         bl.sweep(qc, {"speed": [5.0]}, outputs=["z_s"], t_end=1.0)
     with pytest.raises(ValueError, match="km/h"):
-        SW.road_batch(car, prof, prof, speed=[30.0, 100.0], t_end=1.0)
-
-
-def test_blas_thread_control_restores():
-    before = S.set_blas_threads(1)
-    S.set_blas_threads(before[0] if before else 1)
-    with SW.blas_threads(1):
-        pass
-    after = S.set_blas_threads(before[0] if before else 1)
-    assert after == before or not before
+        road_batch(car, prof, prof, speed=[30.0, 100.0], t_end=1.0)
 
 
 def test_fast_path_still_warns_on_wheel_lift(qc):
@@ -606,7 +473,7 @@ def test_sweep_forks_only_from_the_main_thread(monkeypatch):
     import threading
 
     seen = []
-    t = threading.Thread(target=lambda: seen.append(SW._fork_ok()))
+    t = threading.Thread(target=lambda: seen.append(workers.can_fork()))
     t.start()
     t.join()
     assert seen == [False]

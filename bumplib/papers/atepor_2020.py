@@ -21,7 +21,7 @@ from ..display import ranking as ordered
 from ..models.atepor_2020 import PAPER, static_compression
 from ..numeric import NonlinearModel
 from ..params import Params, load_params
-from ..simulate import simulate
+from ..simulation import simulate
 
 
 def published_tab2() -> pd.DataFrame:

@@ -13,7 +13,7 @@ import pandas as pd
 
 from .. import published, roads
 from ..models.comsol_full_car import PAPER, build, system
-from ..simulate import WheelLiftWarning, simulate
+from ..simulation import WheelLiftWarning, simulate
 
 # ------------------------------------------------------------------------------------------
 # roads of the paper (Sec. I-E; Figs 5-8 missing, dimensions in the TOML, calibrated)

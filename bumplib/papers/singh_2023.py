@@ -21,7 +21,7 @@ from .. import published
 from .. import roads as _roads
 from ..liftoff import lift_events
 from ..models.singh_2023 import COORDINATES, INPUTS, PAPER, WHEELS
-from ..simulate import WheelLiftWarning, simulate
+from ..simulation import WheelLiftWarning, simulate
 
 #: bump heights (m) and speeds (km/h) of Figs 3-8 / Tables 2-7
 HEIGHTS = (0.025, 0.050, 0.075, 0.100, 0.125, 0.150)

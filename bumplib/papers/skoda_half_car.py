@@ -16,7 +16,7 @@ import pandas as pd
 from .. import published, roads
 from ..constants import STANDARD_GRAVITY as G_N  # m/s² per g
 from ..models.skoda_half_car import PAPER
-from ..simulate import WheelLiftWarning, simulate
+from ..simulation import WheelLiftWarning, simulate
 
 # --------------------------------------------------------------------------------------------
 # road: Eqs (1)-(3)

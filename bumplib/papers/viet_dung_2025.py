@@ -16,8 +16,9 @@ import sympy as sm
 
 from .. import published, roads
 from ..constants import STANDARD_GRAVITY
+from ..knots import Knots
 from ..models.viet_dung_2025 import PAPER, WHEELS, system
-from ..simulate import Knots, simulate
+from ..simulation import simulate
 
 
 def parameter_table(params) -> pd.DataFrame:
