@@ -3,26 +3,19 @@
 Symbolic models and the Lagrange engine, lambdified numeric models, road and bump profiles,
 an exact simulator, ISO 2631-1 comfort metrics, smartphone recording readers, plotting
 helpers and the claims ledger.  SI units throughout (convert at the edges with ``kmh``).
+
+``import bumplib as bl`` offers the stable set in ``__all__`` (the README's "Public API"
+lists it, one line each): ``bl.simulate``, ``bl.sweep`` and ``bl.sweeps.grid``, the models
+and papers, roads, comfort, lift-off, recordings, plotting, display and the ledger.  The
+other modules (the simulation engine — ``bumplib.simulation``, ``discretisation``,
+``knots``, ``grid_road``, ``scan_plan``, ``scan``, ``road_batch``, ``stacks``,
+``reducers``, ``workers``, ``blas`` — and ``numeric``, ``params``, ``plausibility``,
+``published``, ``registry``, ``files``) import as ``bumplib.<module>`` but are internal:
+their names may change between versions.
 """
 from importlib import import_module
 
-from . import (
-    constants,
-    display,
-    files,
-    lagrange,
-    ledger,
-    liftoff,
-    models,
-    numeric,
-    params,
-    paths,
-    plausibility,
-    published,
-    registry,
-    roads,
-    sweeps,
-)
+from . import constants, display, lagrange, ledger, liftoff, models, paths, roads, sweeps
 from .lagrange import LagrangianSystem
 from .ledger import Ledger
 from .numeric import LinearModel, NonlinearModel, ParameterError
@@ -30,7 +23,7 @@ from .params import Params, load_params
 from .plausibility import PlausibilityWarning
 from .roads import kmh
 from .simulation import TimeStepWarning, WheelLiftWarning, simulate
-from .sweeps import sweep  # the function; the batch machinery is bumplib.sweeps
+from .sweeps import sweep  # the function; bl.sweeps is the module (grid, ROAD_COLUMNS)
 
 __version__ = "0.1.0"
 
@@ -46,6 +39,5 @@ def __getattr__(name):
 
 __all__ = ["LagrangianSystem", "Ledger", "LinearModel", "NonlinearModel", "ParameterError",
            "Params", "PlausibilityWarning", "TimeStepWarning", "WheelLiftWarning", "constants",
-           "display", "files", "kmh", "lagrange", "ledger", "liftoff", "load_params", "models",
-           "numeric", "params", "paths", "plausibility", "published", "registry", "roads",
-           "simulate", "sweep", "sweeps", *_LAZY]
+           "display", "kmh", "lagrange", "ledger", "liftoff", "load_params", "models",
+           "paths", "roads", "simulate", "sweep", "sweeps", *_LAZY]

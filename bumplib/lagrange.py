@@ -541,6 +541,6 @@ def symbols_with_kinds(spec: Mapping[str, str]) -> tuple[list[sm.Symbol], dict]:
 
 
 __all__ = ["KIND_UNITS", "PARAMETER_KINDS", "LagrangianSystem", "LinearMatrices", "NotLinearError",
-           "normal_form",
-           "compare_coefficients", "errata_coverage", "four_wheel_positions", "load_errata",
-           "symbols_with_kinds", "name_of", "dynamicsymbols", "t"]
+           "compare_coefficients", "dynamicsymbols", "errata_coverage", "four_wheel_positions",
+           "hessian_of_quadratic_form", "load_errata", "name_of", "normal_form",
+           "symbols_with_kinds", "t"]

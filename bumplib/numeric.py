@@ -609,3 +609,7 @@ class NonlinearModel:
     def __repr__(self):
         return f"NonlinearModel({self.name!r}: coordinates {self.coordinates})"
 
+
+__all__ = ["OUTPUT_GROUPS", "REBUILD_HINT", "LinearModel", "ModelArray", "NonlinearModel",
+           "Output", "ParameterError", "PlausibilityWarning", "check_parameters", "frozen",
+           "from_system", "lambdified", "numeric_arrays", "parameter_kinds"]

@@ -600,5 +600,6 @@ def speed_loss(v0: float, height: float, g: float = STANDARD_GRAVITY) -> float:
 
 __all__ = ["MAX_PLAUSIBLE_SPEED", "Placed", "Profile", "Roughness", "Shape", "arc_radius",
            "check_geometry", "check_speed", "circular_arc", "flat", "flat_top", "half_sine",
-           "haversine", "iso8608", "iso8608_psd", "kmh", "ramp", "rectangle", "sequence",
-           "speed_at_top", "speed_loss", "step", "trapezoid", "wheel_inputs", "wheel_tracks"]
+           "haversine", "iso8608", "iso8608_psd", "kmh", "one_minus_cos", "ramp", "rectangle",
+           "sequence", "speed_at_top", "speed_loss", "step", "trapezoid", "wheel_inputs",
+           "wheel_tracks"]

@@ -6,8 +6,8 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-import bumplib as bl
 from bumplib import ledger, models, papers, published, registry
+from bumplib import params as parameter_sets
 from bumplib.lagrange import errata_coverage, load_errata
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -32,7 +32,7 @@ def test_errata_table_is_current(paper_id):
 def test_registry_points_at_what_exists(rec):
     assert rec.notebook_file.exists(), rec.notebook
     if rec.params:
-        assert rec.params in bl.params.available()
+        assert rec.params in parameter_sets.available()
     if rec.model:
         mod = rec.model_module()
         assert mod.PAPER is rec
