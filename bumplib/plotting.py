@@ -92,6 +92,81 @@ def frequency_response(model, pairs, f=None, title=None, db=False):
     return fig, ax
 
 
+# ---- published values on our figures ---------------------------------------------------------
+#: how published values and our ranges look on every figure
+PUBLISHED_STYLE = {"color": "k", "ls": "--", "lw": 1.0}
+OURS_RANGE_STYLE = {"color": "C1", "alpha": 0.25}
+
+
+def _once(ax, label):
+    """``label`` the first time it appears on ``ax``, then "_nolegend_" (one legend entry)."""
+    seen = {h.get_label() for h in ax.get_lines() + list(ax.collections) + list(ax.patches)}
+    return "_nolegend_" if label in seen else label
+
+
+def mark_published(ax, value, source: str, *, at=None, ours=None, unit: str = "",
+                   both_signs: bool = False, orientation: str = "h", label: str | None = None,
+                   **style):
+    """Mark a value the paper gives on a panel, labelled "published, <source>", and our range.
+
+    ``value``: the published number in the panel's units, or ``(lo, hi)`` for a published
+    range ("from −600 to +800 N"), drawn as a band; ``None`` draws our range only.  ``at``: a position on the other axis
+    (e.g. a speed): a labelled marker there; ``None``: a level across the panel (a peak of a
+    time history).  ``ours``: ``(lo, hi)``, our value over the plausible range of the
+    assumptions (the ledger's ``ours_lo``, ``ours_hi``), drawn as a bar next to the marker or
+    as a light band.  ``both_signs``: a peak magnitude, drawn at ±value.
+    ``orientation="v"`` marks a value on the x axis (a time, a speed) instead.
+    Returns the artists.
+    """
+    if orientation not in ("h", "v"):
+        raise ValueError(f"orientation must be 'h' (a value on the y axis) or 'v' (x axis), "
+                         f"got {orientation!r}")
+    text = label or f"published, {source}"
+    if unit and value is not None and np.ndim(value) == 0:
+        text += f": {value:g} {unit}"
+    st = {**PUBLISHED_STYLE, **style}
+    out = []
+    values = [] if value is None else [value] if np.ndim(value) == 0 else [tuple(value)]
+    if both_signs and values:
+        values += [-value] if np.ndim(value) == 0 else [(-value[1], -value[0])]
+    for v in values:
+        lab = _once(ax, text)
+        if at is not None:
+            x, y = (at, v) if orientation == "h" else (v, at)
+            if np.ndim(v):
+                lo, hi = v
+                err = [[(hi - lo) / 2], [(hi - lo) / 2]]
+                kw = {"yerr": err} if orientation == "h" else {"xerr": err}
+                c = (lo + hi) / 2
+                x, y = (at, c) if orientation == "h" else (c, at)
+                out.append(ax.errorbar(x, y, fmt="s", mfc="none", color=st["color"],
+                                       capsize=3, label=lab, **kw))
+            else:
+                out.append(ax.plot(x, y, "s", mfc="none", color=st["color"], ms=7,
+                                   label=lab)[0])
+        elif np.ndim(v):
+            span = ax.axhspan if orientation == "h" else ax.axvspan
+            out.append(span(*v, fill=False, hatch="//", ec=st["color"], lw=0.5, label=lab))
+        else:
+            line = ax.axhline if orientation == "h" else ax.axvline
+            out.append(line(v, label=lab, **st))
+    if ours is not None:
+        lo, hi = float(min(ours)), float(max(ours))
+        pairs = [(lo, hi)] + ([(-hi, -lo)] if both_signs else [])
+        for a, b in pairs:
+            lab = _once(ax, "ours over the assumptions' range")
+            if at is not None:
+                off = at
+                if orientation == "h":
+                    out.append(ax.vlines(off, a, b, lw=4, label=lab, **OURS_RANGE_STYLE))
+                else:
+                    out.append(ax.hlines(off, a, b, lw=4, label=lab, **OURS_RANGE_STYLE))
+            else:
+                span = ax.axhspan if orientation == "h" else ax.axvspan
+                out.append(span(a, b, label=lab, lw=0, **OURS_RANGE_STYLE))
+    return out
+
+
 # ---- measured vs model overlays (Viet Dung 2025 Figs 26–37 layout) ----------------------------
 def recording_label(rec) -> str:
     """Legend label of a recording; says "synthetic" whenever its sidecar does."""
@@ -159,5 +234,6 @@ def overlay_measured(rec, simulated=None, columns=("ax", "ay", "az"), sim_column
     return fig, axes
 
 
-__all__ = ["DPI", "GRID", "frequency_response", "overlay_measured", "recording_label",
-           "savefig", "subplots", "time_panels"]
+__all__ = ["DPI", "GRID", "OURS_RANGE_STYLE", "PUBLISHED_STYLE", "frequency_response",
+           "mark_published", "overlay_measured", "recording_label", "savefig", "subplots",
+           "time_panels"]

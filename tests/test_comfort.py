@@ -405,7 +405,12 @@ def test_summary_table(crossing):
     assert tab.loc["body", "VDV (m/s^1.75)"] == float(f"{comfort.vdv(body):.4g}")
     assert tab.loc["body", "crest factor"] == float(f"{comfort.crest_factor(body):.4g}")
     assert tab.loc["body", "MTVV/a_w"] == float(f"{comfort.mtvv(body) / a_w:.4g}")
-    assert tab.loc["body", "comfort"] == comfort.comfort_reaction(a_w)
+    # one bump: MTVV/a_w > 1.5, so the rule judges by the MTVV (ISO 2631-1 §6.3)
+    assert comfort.mtvv(body) / a_w > comfort.MTVV_RATIO_LIMIT
+    assert tab.loc["body", "method"].startswith("additional")
+    assert tab.loc["body", "verdict (m/s²)"] == tab.loc["body", "MTVV (m/s²)"]
+    assert tab.loc["body", "comfort"] == comfort.comfort_reaction(comfort.mtvv(body))
+    assert tab.loc["body", "record (s)"] == "0-6"
     assert tab.loc["body", "weighting"] == "Wk"
     assert tab.loc["body", "T (s)"] == 6.001              # N/fs: 6001 samples of 1 ms
     raw = comfort.summary(sig, digits=None)
@@ -476,3 +481,48 @@ def test_a_record_shorter_than_the_weighting_band_warns():
         comfort.rms(sine(2.0, duration=2.0))
         comfort.rms(sine(0.3, duration=10.0), weighting="Wf")
         comfort.rms(three, weighting=False)           # unweighted: just the r.m.s.
+
+
+def test_the_evaluation_rule_uses_a_w_for_steady_vibration_and_mtvv_for_shocks(crossing):
+    """ISO 2631-1 §6: a_w alone while crest factor <= 9, MTVV/a_w <= 1.5 and
+    VDV/(a_w T^¼) <= 1.75; beyond any of them MTVV decides (and VDV is reported)."""
+    steady = sine(4.0, amplitude=1.0, duration=20.0, name="az")
+    ev = comfort.evaluate(steady)
+    assert ev["method"] == "basic (a_w)" and ev["verdict (m/s²)"] == ev["a_w (m/s²)"]
+    assert ev["comfort"] == comfort.comfort_reaction(ev["a_w (m/s²)"])
+    shock = comfort.evaluate(crossing["z_s_ddot"])
+    assert shock["method"].startswith("additional") \
+        and shock["verdict (m/s²)"] == shock["MTVV (m/s²)"]
+    assert comfort.basic_method_adequate(9.0, 1.5, 1.75)
+    for bad in ((9.01, 1.0, 1.0), (2.0, 1.51, 1.0), (2.0, 1.0, 1.76)):
+        assert not comfort.basic_method_adequate(*bad)
+
+
+def test_the_verdict_of_a_transient_does_not_depend_on_the_quiet_part_of_the_record(crossing):
+    """a_w of one bump falls as the record grows; the rule's verdict (MTVV) does not, as long
+    as the record covers the event; the record is stated in the table."""
+    body = crossing["z_s_ddot"]
+    short = comfort.evaluate(body, record=(0.0, 3.0))
+    full = comfort.evaluate(body)
+    assert short["a_w (m/s²)"] > 1.2 * full["a_w (m/s²)"]
+    assert short["verdict (m/s²)"] == pytest.approx(full["verdict (m/s²)"], rel=1e-9)
+    assert short["record (s)"] == "0-3" and short["T (s)"] == pytest.approx(3.001)
+    with pytest.raises(ValueError, match="record"):
+        comfort.evaluate(body, record=(4.0, 2.0))
+    with pytest.raises(ValueError, match="holds 0 sample"):
+        comfort.evaluate(body, record=(100.0, 101.0))
+    tab = comfort.summary({"b": body}, record={"b": (0.0, 3.0)})
+    assert tab.loc["b", "record (s)"] == "0-3"
+
+
+def test_the_package_split_keeps_every_name_and_no_module_is_long():
+    """comfort was one 760-line module; it is split by concept, every public name still at
+    bumplib.comfort.<name>, no module above 600 lines."""
+    import importlib
+    from pathlib import Path
+
+    for name in comfort.__all__:
+        assert hasattr(comfort, name), name
+    for part in ("signals", "filters", "metrics", "evaluation"):
+        mod = importlib.import_module(f"bumplib.comfort.{part}")
+        assert len(Path(mod.__file__).read_text().splitlines()) <= 600, part

@@ -156,11 +156,13 @@ _ROAD_UNITS = {"h_rect": "m", "L_rect": "m", "h_sine": "m", "L_sine": "m",
 
 
 def parameter_table(params) -> pd.DataFrame:
-    """The parameter set as a table: value (SI), unit, calibrated (bool) and the stated basis."""
+    """The parameter set as a table: value (SI), unit, calibrated (bool), the assumption id
+    (``data/assumptions/comsol_full_car.csv``) and its stated basis."""
     units = system().parameter_units | _ROAD_UNITS
     tab = params.table()
     tab.insert(1, "unit", [units.get(n, "?") for n in tab.index])
     tab.insert(2, "calibrated", [n in FITTED for n in tab.index])
+    tab.insert(3, "assumption id", [params.assumption_ids.get(n, "") for n in tab.index])
     return tab.rename(columns={"assumption": "basis"})
 
 
@@ -197,12 +199,158 @@ def de_winkel_label(a_peak: float) -> str:
     return "better than so-so" if a_peak > DE_WINKEL["excellent"] else "excellent"
 
 
-def range_claims(led, prefix, location, what, res, col, lo, hi, tol, status=None, note=""):
-    """A printed range "from lo to hi" of signal ``res[col]`` as two ledger rows (min, max)."""
+def range_claims(led, prefix, location, what, res, col, lo, hi, tol, status=None, note="",
+                 spans=None, **row):
+    """A printed range "from lo to hi" of signal ``res[col]`` as two ledger rows (min, max).
+
+    ``spans``: ``{"min": values, "max": values}``, our min and max over the assumptions'
+    plausible range (the rows' ``ours_range``); ``row``: further ledger fields
+    (``depends_on``, ``used_for``, ``outside_domain``) for both rows.
+    """
     unit = "N" if col.startswith("F") else "m/s^2"
     for end, pub_v, ours in (("min", lo, res[col].min()), ("max", hi, res[col].max())):
+        extra = dict(row)
+        if callable(extra.get("used_for")):
+            extra["used_for"] = extra["used_for"](end)
         led.claim(f"{prefix}_{end}", location, f"{what} {end}", unit, pub_v, ours, tol, note,
-                  status=status)
+                  status=status, ours_range=None if spans is None else spans[end], **extra)
+
+
+# ------------------------------------------------------------------------------------------
+# the reconstructed car as assumptions: a seeded Monte Carlo over their plausible ranges
+
+#: assumption ids of data/assumptions/comsol_full_car.csv -> the TOML keys each sets (left =
+#: right, assumption "symmetric"; b follows a, the wheelbase being manufacturer data)
+CAR = {"M": ("M",), "I_yy": ("I_yy",), "I_xx": ("I_xx",), "m_front": ("m_1", "m_2"),
+       "m_rear": ("m_3", "m_4"), "m_5": ("m_5",), "K_front": ("K_s1", "K_s2"),
+       "K_rear": ("K_s3", "K_s4"), "C_front": ("C_s1", "C_s2"), "C_rear": ("C_s3", "C_s4"),
+       "K_t": ("K_t1", "K_t2", "K_t3", "K_t4"), "a": ("a",), "e": ("e",), "f": ("f",),
+       "e_r": ("e_r",)}
+WHEELBASE = 2.512   # m, Octavia A4 (manufacturer data): b = WHEELBASE - a
+
+
+def car_samples(params, n: int = 24, seed: int = 2631) -> pd.DataFrame:
+    """Parameter sets of the reconstructed car: the nominal set (row 0) and ``n`` sets drawn
+    uniformly (seeded) from the plausible range of every :data:`CAR` assumption
+    (``bumplib.assumptions.bounds``).  Columns are TOML keys (``b`` follows ``a``)."""
+    from .. import assumptions
+
+    rng = np.random.default_rng(seed)
+    rows = [{k: params[k] for keys in CAR.values() for k in keys}]
+    for _ in range(n):
+        row = {}
+        for aid, keys in CAR.items():
+            lo, hi = assumptions.bounds(PAPER.id, aid)
+            v = rng.uniform(lo, hi)
+            row.update({k: v for k in keys})
+        rows.append(row)
+    out = pd.DataFrame(rows)
+    out["b"] = WHEELBASE - out["a"]
+    return out
+
+
+#: the outputs every uncertainty sweep keeps (peaks, extremes, forces, floor points)
+SWEEP_OUTPUTS = ("Phi", "theta", "Z", "Phi_dot", "theta_dot", "Z_dot", "Z_u5", "Z_u5_ddot",
+                 "F_s2", "F_c2", "F_s5", "F_c5", "floor_RL", "floor_FR", "floor_FR_acc",
+                 "floor_RL_acc")
+
+
+def sweep_car(model, profile, samples: pd.DataFrame, speed: float, t_end: float = 4.0,
+              dt: float = 1e-3, reducer=("peak", "max", "min"), outputs=SWEEP_OUTPUTS):
+    """One ``bl.sweep`` of the car over ``samples`` (rows of :func:`car_samples`) with
+    ``profile`` under the left wheels only: one row per parameter set, ``<output>_<reducer>``
+    columns (plus the lift-off columns of ``bl.sweep``)."""
+    from ..sweeps import sweep
+
+    cases = samples.assign(speed=speed)
+    return sweep(model, cases, outputs=list(outputs), reducer=reducer, t_end=t_end, dt=dt,
+                 left=profile, right=roads.flat(), system=system(), progress=False)
+
+
+def jerk_reducer(fs: float, cutoff):
+    """A ``bl.sweep`` reducer: max |jerk| (m/s³) of each run's signal resampled to ``fs`` Hz
+    and low-passed at ``cutoff`` Hz (``"none"``/None: unfiltered), as
+    :func:`bumplib.comfort.jerk` computes it."""
+    from .. import comfort
+
+    cut = None if cutoff in (None, "none") else float(cutoff)
+
+    def reduce(y, t):
+        return np.array([comfort.jerk(comfort.resample(pd.Series(row, index=t), fs),
+                                      cutoff=cut).abs().max() for row in y])
+    reduce.__name__ = f"jerk_{fs:g}Hz_{cutoff}"
+    return reduce
+
+
+def spans(frame: pd.DataFrame, column: str, scale: float = 1.0) -> np.ndarray:
+    """``frame[column] * scale`` as an array (a ledger row's ``ours_range``)."""
+    return frame[column].to_numpy(float) * scale
+
+
+# ------------------------------------------------------------------------------------------
+# figures: our runs with the published values of the paper marked
+
+#: the values the paper prints for plotted quantities: column -> [(bump, value or (lo, hi),
+#: source, both_signs)]; in the paper's units (deg, mm, rad/s, m/s, m/s², N), see UNIT_SCALE
+PUBLISHED_MARKS = {
+    "Phi": [("rect", 0.5, "Fig. 17", True), ("sine", 0.4, "Fig. 17", True)],
+    "theta": [("rect", 0.13, "Fig. 18", True), ("sine", 0.25, "Fig. 18", True)],
+    "Z": [("rect", 8.5, "Fig. 19", True), ("sine", 5.6, "Fig. 19", True)],
+    "Phi_dot": [("rect", 0.105, "Fig. 20", True), ("sine", 0.09, "Fig. 20", True)],
+    "theta_dot": [("rect", 0.06, "Fig. 21", True), ("sine", 0.05, "Fig. 21", True)],
+    "Z_dot": [("rect", 0.06, "Fig. 22", True), ("sine", 0.055, "Fig. 22", True)],
+    "Z_u5": [("rect", 22.0, "Fig. 23", True), ("sine", 15.2, "Fig. 23", True)],
+    "Z_u5_ddot": [("rect", (-2.0, 2.0), "Fig. 25", False),
+                  ("sine", (-1.5, 1.62), "Fig. 25", False)],
+    "floor_FR_acc": [("rect", (-1.25, 1.75), "Fig. 25 (FR seat)", False),
+                     ("sine", (-1.0, 1.4), "Fig. 25 (FR seat)", False)],
+    "F_s2": [("rect", (-600.0, 800.0), "Fig. 27", False),
+             ("sine", (-400.0, 750.0), "Fig. 27", False)],
+    "F_c2": [("rect", (-1600.0, 1600.0), "Fig. 28", False),
+             ("sine", (-1400.0, 1050.0), "Fig. 28", False)],
+    "F_s5": [("rect", (-170.0, 230.0), "Sec. II after Fig. 16", False),
+             ("rect", (-35.0, 35.0), "Figs 29-30", False)],
+    "F_c5": [("rect", 22.0, "Sec. II after Fig. 16", True), ("rect", 220.0, "Figs 29-30", True)],
+}
+#: continuous bumps (Figs 31-33), same layout
+PUBLISHED_MARKS_CONT = {
+    "Z": [("rect", 9.6, "Fig. 31", True), ("sine", 18.7, "Fig. 31", True)],
+    "Z_u5": [("rect", 19.2, "Fig. 32", True), ("sine", 40.0, "Fig. 32", True)],
+    "F_s2": [("rect", (-3000.0, 2000.0), "Fig. 32", False),
+             ("sine", (-520.0, 410.0), "Fig. 32", False)],
+    "F_c2": [("rect", (-550.0, 900.0), "Fig. 32", False),
+             ("sine", (-570.0, 550.0), "Fig. 32", False)],
+}
+#: our SI columns -> the plotted unit (the paper's)
+UNIT_SCALE = {"Phi": 180 / np.pi, "theta": 180 / np.pi, "Z": 1e3, "Z_u5": 1e3, "floor_RL": 1e3}
+KIND_COLOR = {"rect": "C0", "sine": "C1"}
+
+
+def fig_panels(runs: dict, columns, marks=None, ranges=None, **panels):
+    """:func:`bumplib.plotting.time_panels` of ``runs`` (``{"rect": DataFrame, "sine": ...}``)
+    with every value the paper prints for a plotted column marked ("published, Fig. N", in
+    the colour of its bump) and our range over the assumptions (``ranges``: ``{(kind,
+    column): (lo, hi)}`` in SI, of the peak magnitude) as a light band.  ``marks`` defaults
+    to :data:`PUBLISHED_MARKS`; ``panels`` go to ``time_panels``."""
+    from ..plotting import mark_published, time_panels
+
+    marks = PUBLISHED_MARKS if marks is None else marks
+    labelled = {LABELS.get(k, k): v for k, v in runs.items()}
+    scale = {c: UNIT_SCALE.get(c, 1.0) for c in columns}
+    fig, axes = time_panels(labelled, columns, scale=scale, **panels)
+    for ax, col in zip(np.ravel(axes), columns):
+        for kind, value, source, both in marks.get(col, []):
+            ours = (ranges or {}).get((kind, col))
+            if ours is not None:
+                ours = tuple(scale[col] * v for v in ours)
+            mark_published(ax, value, f"{source}, {LABELS[kind]}", both_signs=both,
+                           color=KIND_COLOR[kind], ours=ours if both else None)
+        ax.legend(fontsize=6, loc="upper right")
+    return fig, axes
+
+
+#: the two bumps' names in figures and ledger rows
+LABELS = {"rect": "rectangular", "sine": "sinusoidal"}
 
 
 def seat_metrics(acc, fs: float = 100.0, jerk_cutoff: float = 10.0) -> dict:
@@ -222,7 +370,9 @@ def seat_metrics(acc, fs: float = 100.0, jerk_cutoff: float = 10.0) -> dict:
                 float(comfort.jerk(acc, cutoff=jerk_cutoff).abs().max())}
 
 
-__all__ = ["CALIBRATED", "DE_WINKEL", "FITTED", "PEAKS", "TARGETS", "apparent_frequencies",
-           "calibrate", "continuous_bumps", "de_winkel_label", "parameter_table", "peaks",
+__all__ = ["CALIBRATED", "CAR", "DE_WINKEL", "FITTED", "KIND_COLOR", "LABELS", "PEAKS",
+           "PUBLISHED_MARKS", "PUBLISHED_MARKS_CONT", "SWEEP_OUTPUTS", "TARGETS", "UNIT_SCALE",
+           "WHEELBASE", "apparent_frequencies", "calibrate", "car_samples", "continuous_bumps",
+           "de_winkel_label", "fig_panels", "jerk_reducer", "parameter_table", "peaks",
            "published_peaks", "published_targets", "range_claims", "ranges", "residuals", "run",
-           "seat_metrics", "single_bump", "with_values"]
+           "seat_metrics", "single_bump", "spans", "sweep_car", "with_values"]

@@ -203,6 +203,26 @@ def _segment_road(tracks, speed, patch_length, t0, t1):
                     rd[:, j] += speed * c.shape.dh(u)
         return r, rd
 
+    # one time, as (m,) arrays, for the ODE's rhs (called some 10^4 times per run).  On a
+    # piece where every active bump is straight (ramps, plateaus, flat road) r is linear in
+    # t and ṙ constant: tested at three points, then evaluated without the bump functions
+    zeros = np.zeros(len(parts))
+    if not any(active for _, active in parts):
+        f.at = lambda t: (zeros, zeros)
+        return f
+    tm, w = 0.5 * (t0 + t1), 0.25 * (t1 - t0)      # inside: a kink's one-sided slope stays out
+    rq, rdq = f(np.array([tm - w, tm, tm + w]))
+    straight = (np.allclose(rq[1], 0.5 * (rq[0] + rq[2]), rtol=0, atol=1e-13)
+                and np.allclose(rdq, rdq[1], rtol=0, atol=1e-12)
+                and np.allclose(rq[2] - rq[0], 2 * w * rdq[1], rtol=0, atol=1e-12))
+    if straight:
+        rm, slope = rq[1].copy(), rdq[1].copy()
+        f.at = lambda t: (rm + slope * (t - tm), slope)
+    else:
+        def at(t):
+            r, rd = f(t)
+            return r[0], rd[0]
+        f.at = at
     return f
 
 
@@ -218,8 +238,9 @@ def simulate_unilateral(model, kind: str, speed: float = SPEED, t_end: float = 1
     with ``solve_ivp`` (DOP853) restarted at every kink of the road; at an ideal step the
     tyre-damper impulse C_iu Δq / m_i is applied only if the tyre is in contact after it.
 
-    Returns a DataFrame like :func:`bumplib.simulate` (q, q_dot, q_ddot, the road inputs and
-    the dynamic ``tyre_force_*`` outputs, i.e. total − static, so the two are comparable).
+    Returns a DataFrame like :func:`bumplib.simulate` (q, q_dot, q_ddot, the road inputs, the
+    dynamic ``tyre_force_*`` outputs, i.e. total − static, so the two are comparable, and the
+    model's other outputs).
     ``profiles`` ({"left": Profile, "right": Profile}) replaces the Sec. 2.2 roads of
     ``kind`` (which is then ignored).  Cheap: a 16-state ODE; a few seconds for 10 s.
     """
@@ -250,6 +271,19 @@ def simulate_unilateral(model, kind: str, speed: float = SPEED, t_end: float = 1
         return (r @ model.B_r.T + rd @ model.B_rdot.T - qd @ model.C.T - q @ model.K.T
                 + extra) @ Minv.T
 
+    # the same acceleration for one state, with the matrices fused once (the ODE's rhs is
+    # called some 10^4 times, so its overhead, not its arithmetic, decides the run time)
+    Aq, Aqd = -Minv @ model.K, -Minv @ model.C
+    Ar, Ard, W = Minv @ model.B_r, Minv @ model.B_rdot, Minv @ wheel
+    Tx = np.hstack([Rq, Rqd])
+
+    def accel_one(xx, r, rd):
+        F = F0 + Tx @ xx + Rr @ r + Rrd @ rd
+        acc = Aq @ xx[:n] + Aqd @ xx[n:] + Ar @ r + Ard @ rd
+        if F.min() < 0:
+            acc = acc + W @ np.maximum(-F, 0.0)
+        return acc
+
     tk = np.arange(int(round(t_end / dt)) + 1) * dt
     edges = np.unique(np.concatenate([[0.0], bounds[(bounds > 0) & (bounds < t_end)],
                                       steps[(steps > 0) & (steps < t_end)], [t_end]]))
@@ -268,18 +302,20 @@ def simulate_unilateral(model, kind: str, speed: float = SPEED, t_end: float = 1
             x = x.copy()
             x[n:] += E @ dr
 
-        def rhs(tt, xx, road=road):
-            r, rd = road(tt)
-            return np.concatenate([xx[n:], accel(xx, r[0], rd[0])])
+        def rhs(tt, xx, at=road.at):
+            r, rd = at(tt)
+            return np.concatenate([xx[n:], accel_one(xx, r, rd)])
 
         mask = (tk > a + 1e-12) & (tk <= b + 1e-12)
-        sol = solve_ivp(rhs, (a, b), x, method="DOP853", rtol=rtol, atol=atol,
-                        t_eval=np.clip(tk[mask], a, b) if mask.any() else None)
+        # the output times inside the segment and always its end b: the next segment starts
+        # from the state AT b, also when b (a bump edge) falls between two output times
+        t_out = np.unique(np.append(np.clip(tk[mask], a, b), b))
+        sol = solve_ivp(rhs, (a, b), x, method="DOP853", rtol=rtol, atol=atol, t_eval=t_out)
         if not sol.success:
             raise RuntimeError(f"solve_ivp failed on [{a}, {b}] s: {sol.message}")
         if mask.any():
             idx = np.flatnonzero(mask)
-            X[idx] = sol.y.T[-mask.sum():]
+            X[idx] = sol.y.T[np.searchsorted(t_out, np.clip(tk[idx], a, b))]
             R[idx], RD[idx] = road(tk[idx])
         x = sol.y[:, -1].copy()
         prev = road
@@ -292,7 +328,33 @@ def simulate_unilateral(model, kind: str, speed: float = SPEED, t_end: float = 1
     for j, name in enumerate(model.inputs):
         cols[name] = r[:, j]
         cols[model.tyre_forces[name]] = F[:, j] - F0[j]
+    signals = {"q": X[:, :n], "q_dot": X[:, n:], "q_ddot": qdd, "r": r, "r_dot": rd}
+    for name, o in model.outputs.items():     # every other output, as bumplib.simulate gives it
+        if name not in cols:
+            cols[name] = sum(signals[g] @ np.asarray(row, float) for g, row in o.rows.items())
     return pd.DataFrame(cols, index=pd.Index(tk, name="t"))
+
+
+def valid_run(model, kind: str | None = None, t_end: float = 10.0, dt: float = 1e-3,
+              profiles: dict | None = None, patch_length: float | None = None):
+    """One road on a model that is valid for it: ``(DataFrame, model_used)``.
+
+    The linear model (:func:`bumplib.simulate`) when every tyre stays loaded; where a wheel
+    would lift off (a tensile total tyre force) the linear result is not physical, and the run
+    is repeated with tyres that can only push (:func:`simulate_unilateral`).  ``model_used``
+    is ``"linear"`` or ``"unilateral tyres"``.  ``kind`` names a Sec. 2.2 road, or
+    ``profiles`` ({"left": Profile, "right": Profile}) gives another one.
+    """
+    from ..liftoff import min_tyre_forces
+
+    prof = profiles if profiles is not None else road_profiles(kind)
+    kn = roads.wheel_inputs(model, left=prof["left"], right=prof["right"], speed=SPEED,
+                            t_end=t_end, dt=dt, patch_length=patch_length)
+    lin = simulate(model, kn, t_end=t_end, dt=dt, check_tyres=False)
+    if min_tyre_forces(model, lin).min() >= 0:
+        return lin, "linear"
+    return simulate_unilateral(model, kind, t_end=t_end, dt=dt, patch_length=patch_length,
+                               profiles=prof), "unilateral tyres"
 
 
 def max_wheel_acceleration(results) -> float:
@@ -338,6 +400,74 @@ def plot_figures(results: dict, kind: str, xlim=(0, 10)):
         ax.set_xlim(*xlim)
     for ax in axes[-1]:
         ax.set_xlabel("t [s]")
+    fig.tight_layout()
+    return fig, axes
+
+
+def fig_roads(knots: dict, model, xlim=(0, 8)):
+    """Figs 2-4: the four wheels' road inputs per profile, with every legible printed row of
+    Eqs (7)-(12) drawn over them (black: "published, Eqs (7)-(12)", sampled over its
+    interval).  ``knots``: ``{kind: knots DataFrame}`` from :func:`road_inputs`."""
+    import sympy as sm
+
+    from ..plotting import mark_published, subplots
+
+    rows = printed_road_rows()
+    fig, axes = subplots(len(knots), 1, figsize=(10, 6.5), sharex=True, squeeze=False)
+    for ax, (kind, kn) in zip(axes[:, 0], knots.items()):
+        for col in model.inputs:
+            ax.plot(kn.index, kn[col], lw=1, label=col)
+        for _, r in rows[rows["kind"] == kind].iterrows():
+            f = sm.lambdify(sm.Symbol("t"), sm.sympify(r["value"]), "numpy")
+            hi = min(r["t_hi"], xlim[1])
+            if not hi > r["t_lo"]:
+                continue
+            tt = np.linspace(r["t_lo"], hi, 7)
+            ax.plot(tt, np.broadcast_to(f(tt), tt.shape), "k.", ms=3,
+                    label="_nolegend_" if ax.get_legend_handles_labels()[1].count(
+                        "published, Eqs (7)-(12)") else "published, Eqs (7)-(12)")
+        for side, h in HEIGHTS.items():
+            mark_published(ax, h, "Sec. 2.2", label=f"published, Sec. 2.2: {side} {h:g} m",
+                           lw=0.6, ls=":")
+        ax.set_ylabel("q [m]")
+        ax.set_title(f"{kind} (Figs 2-4, Eqs (7)-(12))", fontsize=9)
+    axes[0, 0].legend(fontsize=7, ncol=4)
+    axes[-1, 0].set_xlabel("t [s]")
+    axes[-1, 0].set_xlim(*xlim)
+    fig.tight_layout()
+    return fig, axes
+
+
+#: the numbers Sec. 4 gives for its recordings: the spike windows (s) and the bound on the
+#: vertical acceleration over the trapezoidal bump (m/s²)
+SEC4_WINDOWS = {"trapezoid": (9.5, 11.5), "semi-sine": (9.0, 10.0)}
+SEC4_AZ_BOUND = 7.0
+
+
+def fig_sec4(drives: dict, ranges: dict | None = None, xlim=(8.0, 13.0)):
+    """Sec. 4 (Figs 30-31, 36-37) as the model sees it: the phone's vertical acceleration
+    over each test bump, with what the paper gives marked: the spike windows of Sec. 4.1
+    and 4.2 (bands) and "amplitudes exceeding 7 m/s²" (Sec. 4.1, levels ±7 m/s²).
+    ``ranges``: ``{kind: (lo, hi)}``, our peak |a_z| over the assumptions' range (drawn as
+    a band at ± the range)."""
+    from ..plotting import mark_published, subplots
+
+    fig, axes = subplots(len(drives), 1, figsize=(9, 2.6 * len(drives)), sharex=True,
+                         squeeze=False)
+    for ax, (kind, d) in zip(axes[:, 0], drives.items()):
+        ax.plot(d.index, d["az"], lw=0.9, label="model, phone a_z")
+        sec = "Sec. 4.1" if kind == "trapezoid" else "Sec. 4.2"
+        mark_published(ax, SEC4_WINDOWS[kind], f"{sec}: spike", orientation="v")
+        if kind == "trapezoid":
+            mark_published(ax, SEC4_AZ_BOUND, "Sec. 4.1: |a_z| > 7 m/s²", both_signs=True,
+                           ours=(ranges or {}).get(kind))
+        elif ranges and kind in ranges:
+            mark_published(ax, None, sec, ours=ranges[kind], both_signs=True)
+        ax.set_ylabel("a_z [m/s²]")
+        ax.set_title(f"{kind} test bump, 30 km/h ({sec})", fontsize=9)
+        ax.legend(fontsize=7, loc="upper right")
+    axes[-1, 0].set_xlim(*xlim)
+    axes[-1, 0].set_xlabel("t [s]")
     fig.tight_layout()
     return fig, axes
 
@@ -393,12 +523,31 @@ def burst_count(series: pd.Series, window: float = 0.3, prominence: float = 0.25
     return len(peaks)
 
 
-def one_track_runs(model, kind: str, t_end: float = 10.0, dt: float = 1e-3) -> dict:
-    """Linear responses to the left bumps only and to the right bumps only (they add up
-    to the full response): ``{"left": DataFrame, "right": DataFrame}``."""
+def spike_window(acc: pd.Series, threshold: float = 0.1, window: float = 0.1) -> tuple:
+    """``(start, end)`` (s) of the spike in a record: the first and last time the running
+    r.m.s. of ``acc`` over ``window`` s exceeds ``threshold`` times its largest value (how
+    Sec. 4.1/4.2 read "the acceleration values spike" off a plot)."""
+    dt = float(acc.index[1] - acc.index[0])
+    n = max(int(round(window / dt)), 1)
+    env = np.sqrt((acc**2).rolling(n, center=True, min_periods=1).mean().to_numpy())
+    over = np.flatnonzero(env > threshold * env.max())
+    t = acc.index.to_numpy(float)
+    return float(t[over[0]]), float(t[over[-1]])
+
+
+def one_track_runs(model, kind: str, t_end: float = 10.0, dt: float = 1e-3,
+                   valid: bool = False) -> dict:
+    """Responses to the left bumps only and to the right bumps only (the other track flat):
+    ``{"left": DataFrame, "right": DataFrame}``.  Linear by default (they then add up to the
+    full response); ``valid=True`` uses :func:`valid_run`, i.e. tyres that can lift off
+    where a linear tyre would pull."""
     prof = road_profiles(kind)
     out = {}
     for side in ("left", "right"):
+        one = {"left": roads.Profile([]), "right": roads.Profile([]), side: prof[side]}
+        if valid:
+            out[side] = valid_run(model, kind, t_end, dt, profiles=one)[0]
+            continue
         kn = roads.wheel_inputs(model, speed=SPEED, t_end=t_end, dt=dt, **{side: prof[side]})
         out[side] = simulate(model, kn, t_end=t_end, dt=dt, check_tyres=False)
     return out
@@ -419,11 +568,21 @@ TEST_BUMPS = {"trapezoid": {"height": 0.15, "length": 0.20, "ramp": 0.05, "plate
 PHONE = {"x": -0.20, "y": -0.35, "h": 0.25}
 
 
-def test_bump(kind: str, x0: float = 0.0):
-    """One Sec. 4 bump as a profile starting at x0 (m); same on both tracks."""
+def test_bump(kind: str, x0: float = 0.0, **dims):
+    """One Sec. 4 bump as a profile starting at x0 (m); same on both tracks.  ``dims``
+    override entries of :data:`TEST_BUMPS` (e.g. ``ramp=0.03``: the trapezoid's plateau
+    is then the rest of its 0.20 m width; ``height=``, ``length=`` for another bump)."""
     b = TEST_BUMPS.get(kind)
     if b is None:
         raise ValueError(f"Sec. 4 tested {sorted(TEST_BUMPS)}, not {kind!r}")
+    unknown = sorted(set(dims) - set(b))
+    if unknown:
+        raise ValueError(f"{kind} has dimensions {sorted(b)}, not {unknown}")
+    b = {**b, **dims}
+    if kind == "trapezoid" and "ramp" in dims and "plateau" not in dims:
+        b["plateau"] = b["length"] - 2 * b["ramp"]
+        if b["plateau"] < 0:
+            raise ValueError(f"ramps of {b['ramp']} m do not fit a {b['length']} m wide bump")
     if kind == "trapezoid":
         return roads.trapezoid(b["height"], b["ramp"], b["plateau"], x0=x0)
     return roads.half_sine(b["height"], b["length"], x0=x0)
@@ -450,11 +609,13 @@ def body_point_acceleration(results: pd.DataFrame, x: float, y: float, h: float,
 
 def test_drive(model, kind: str, t_bump: float = 10.0, t_end: float = 20.0,
                dt: float = 1e-3, patch_length: float | None = 0.2,
-               phone: dict | None = None, unilateral: bool = False) -> pd.DataFrame:
+               phone: dict | None = None, unilateral: bool = False,
+               bump: dict | None = None) -> pd.DataFrame:
     """Sec. 4 run: 30 km/h over one test bump on both tracks, front axle at the bump at
     ``t_bump``; the simulation plus the phone's ``ax, ay, az`` (vehicle frame, no gravity).
-    ``unilateral=True`` uses :func:`simulate_unilateral` (tyres cannot pull)."""
-    prof = test_bump(kind, x0=SPEED * t_bump)
+    ``unilateral=True`` uses :func:`simulate_unilateral` (tyres cannot pull); ``bump``
+    overrides dimensions of the test bump (:func:`test_bump`)."""
+    prof = test_bump(kind, x0=SPEED * t_bump, **(bump or {}))
     kn = roads.wheel_inputs(model, left=prof, right=prof, speed=SPEED, t_end=t_end, dt=dt,
                             patch_length=patch_length)
     if unilateral:
@@ -467,9 +628,10 @@ def test_drive(model, kind: str, t_bump: float = 10.0, t_end: float = 20.0,
 
 
 __all__ = ["BUMP_LENGTH", "BUMP_PERIOD", "FIGURES", "FIRST_BUMP_TIME", "HEIGHTS", "KINDS",
-           "N_BUMPS", "PANELS", "PHONE", "SPEED", "TEST_BUMPS", "TRAPEZOID_PLATEAU_TIME",
-           "TRAPEZOID_RAMP_TIME", "TRAPEZOID_STEP", "body_point_acceleration", "bump",
-           "bump_positions", "burst_count", "check_road_rows", "max_wheel_acceleration",
-           "one_track_runs", "parameter_table", "peak_table", "plot_figures", "printed_road_rows",
-           "road_inputs", "road_profiles", "simulate_unilateral", "smear_steps", "test_bump",
-           "test_drive"]
+           "N_BUMPS", "PANELS", "PHONE", "SEC4_AZ_BOUND", "SEC4_WINDOWS", "SPEED", "TEST_BUMPS",
+           "TRAPEZOID_PLATEAU_TIME", "TRAPEZOID_RAMP_TIME", "TRAPEZOID_STEP",
+           "body_point_acceleration", "bump", "bump_positions", "burst_count", "check_road_rows",
+           "fig_roads", "fig_sec4", "max_wheel_acceleration", "one_track_runs", "parameter_table",
+           "peak_table", "plot_figures", "printed_road_rows", "road_inputs", "road_profiles",
+           "simulate_unilateral", "smear_steps", "spike_window", "test_bump", "test_drive",
+           "valid_run"]
