@@ -110,13 +110,14 @@ def mark_published(ax, value, source: str, *, at=None, ours=None, unit: str = ""
     """Mark a value the paper gives on a panel, labelled "published, <source>", and our range.
 
     ``value``: the published number in the panel's units, or ``(lo, hi)`` for a published
-    range ("from −600 to +800 N"), drawn as a band; ``None`` draws our range only.  ``at``: a position on the other axis
-    (e.g. a speed): a labelled marker there; ``None``: a level across the panel (a peak of a
-    time history).  ``ours``: ``(lo, hi)``, our value over the plausible range of the
-    assumptions (the ledger's ``ours_lo``, ``ours_hi``), drawn as a bar next to the marker or
-    as a light band.  ``both_signs``: a peak magnitude, drawn at ±value.
-    ``orientation="v"`` marks a value on the x axis (a time, a speed) instead.
-    Returns the artists.
+    range ("from −600 to +800 N"), drawn as a band; ``None`` draws our range only.
+    ``at``: a position on the other axis (e.g. a speed): a labelled marker there; ``None``:
+    a level across the panel (a peak of a time history).
+    ``ours``: ``(lo, hi)``, our value over the plausible range of the assumptions (the
+    ledger's ``ours_lo``, ``ours_hi``), drawn as a bar next to the marker or as a light band,
+    in the colour of the mark when ``color=`` is given.
+    ``both_signs``: a peak magnitude, drawn at ±value.  ``orientation="v"`` marks a value on
+    the x axis (a time, a speed) instead.  Returns the artists.
     """
     if orientation not in ("h", "v"):
         raise ValueError(f"orientation must be 'h' (a value on the y axis) or 'v' (x axis), "
@@ -153,17 +154,21 @@ def mark_published(ax, value, source: str, *, at=None, ours=None, unit: str = ""
     if ours is not None:
         lo, hi = float(min(ours)), float(max(ours))
         pairs = [(lo, hi)] + ([(-hi, -lo)] if both_signs else [])
+        band = dict(OURS_RANGE_STYLE)
+        if "color" in style:                      # the band in the colour of its published mark
+            band["color"] = style["color"]
         for a, b in pairs:
-            lab = _once(ax, "ours over the assumptions' range")
+            lab = _once(ax, f"ours over the assumptions' range ({source})" if "color" in style
+                        else "ours over the assumptions' range")
             if at is not None:
                 off = at
                 if orientation == "h":
-                    out.append(ax.vlines(off, a, b, lw=4, label=lab, **OURS_RANGE_STYLE))
+                    out.append(ax.vlines(off, a, b, lw=4, label=lab, **band))
                 else:
-                    out.append(ax.hlines(off, a, b, lw=4, label=lab, **OURS_RANGE_STYLE))
+                    out.append(ax.hlines(off, a, b, lw=4, label=lab, **band))
             else:
                 span = ax.axhspan if orientation == "h" else ax.axvspan
-                out.append(span(a, b, label=lab, lw=0, **OURS_RANGE_STYLE))
+                out.append(span(a, b, label=lab, lw=0, **band))
     return out
 
 

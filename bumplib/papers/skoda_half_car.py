@@ -186,6 +186,66 @@ def speed_sweep(model, speeds_kmh, L_p=0.64, A=0.05, t_end=4.0, dt=1e-3) -> pd.D
         .rename_axis("speed_kmh")
 
 
+#: the columns :func:`sec5_sweep` reads from a batched sweep (max and min of each)
+SWEEP_OUTPUTS = ("a_body_rear", "F_susp_rear", "F_tyre_rear", "F_seat_pass_spring",
+                 "q1pf_ddot", "F_neck", "q7p_ddot")
+
+
+def with_rear_body(model):
+    """A copy of ``model`` with the output ``a_body_rear`` = q̈1 − L_2 φ̈ (m/s²), the body
+    above the rear axle, so that a batched sweep can reduce it like any other output."""
+    L_2 = model.params["L_2"]
+    row = np.zeros(len(model.coordinates))
+    row[model.coordinates.index("q1")] = 1.0
+    row[model.coordinates.index("phi")] = -L_2
+    out = model.replace(params=model.params)
+    return out.add_output("a_body_rear", q_ddot=row, unit="m/s^2")
+
+
+def sec5_sweep(model, speeds_kmh, L_p=0.64, A=0.05, t_end=4.0, dt=1e-3) -> pd.DataFrame:
+    """:func:`sec5_metrics` for many speeds (km/h) in one ``bl.sweep`` (exact recursion,
+    batched), plus ``F_rear_tyre_pp``: the peak-to-peak rear tyre force, the other reading
+    of the rear force.  One row per speed (index ``speed_kmh``)."""
+    import warnings
+
+    from ..sweeps import sweep
+
+    m = model if "a_body_rear" in model.outputs else with_rear_body(model)
+    speeds = np.asarray(list(speeds_kmh), float)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", WheelLiftWarning)
+        res = sweep(m, {"speed": speeds / 3.6}, outputs=list(SWEEP_OUTPUTS),
+                    reducer=["max", "min"], t_end=t_end, dt=dt, profile=bump_profile(A, L_p),
+                    lead_time=0.1, progress=False)
+    mx = {c: res[f"{c}_max"].to_numpy() for c in SWEEP_OUTPUTS}
+    mn = {c: res[f"{c}_min"].to_numpy() for c in SWEEP_OUTPUTS}
+    pp = {c: mx[c] - mn[c] for c in SWEEP_OUTPUTS}
+    out = pd.DataFrame({
+        "F_rear_pp": pp["F_susp_rear"], "a_rear_pp": pp["a_body_rear"] / G_N,
+        "F_pelvis_pp": pp["F_seat_pass_spring"], "a_pelvis_pp": pp["q1pf_ddot"] / G_N,
+        "F_head_pp": pp["F_neck"], "a_head_pp": pp["q7p_ddot"] / G_N,
+        "a_rear_max": -mn["a_body_rear"] / G_N, "a_rear_min": -mx["a_body_rear"] / G_N,
+        "a_head_max": -mn["q7p_ddot"] / G_N, "a_head_min": -mx["q7p_ddot"] / G_N,
+        "F_pelvis_max": -mn["F_seat_pass_spring"], "F_rear_tyre_pp": pp["F_tyre_rear"],
+        "min_tyre_force_N": res["min_tyre_force_N"].to_numpy()},
+        index=pd.Index(speeds, name="speed_kmh"))
+    return out
+
+
+def crossing_speed(curve: pd.Series, target: float, bracket_kmh) -> float:
+    """The speed (km/h) inside ``bracket_kmh`` where ``curve`` (a quantity against speed, e.g.
+    a column of :func:`sec5_sweep` on a fine grid) crosses ``target``: linear interpolation
+    between the two grid speeds around the crossing nearest the bracket's middle."""
+    lo, hi = bracket_kmh
+    c = curve[(curve.index >= lo) & (curve.index <= hi)]
+    v, y = c.index.to_numpy(float), c.to_numpy(float) - target
+    k = np.flatnonzero(np.sign(y[:-1]) * np.sign(y[1:]) <= 0)
+    if k.size == 0:
+        raise ValueError(f"{curve.name} = {target} is not crossed between {lo} and {hi} km/h")
+    k = k[np.argmin(np.abs(0.5 * (v[k] + v[k + 1]) - 0.5 * (lo + hi)))]
+    return float(v[k] - y[k] * (v[k + 1] - v[k]) / (y[k + 1] - y[k]))
+
+
 def infer_speed(model, quantity: str, target: float, bracket_kmh, L_p=0.64, A=0.05,
                 t_end=4.0, xtol_kmh=0.01) -> float:
     """Speed (km/h) inside ``bracket_kmh`` at which :func:`sec5_metrics` ``quantity`` = target.
@@ -261,45 +321,58 @@ def fig07_profiles(A=0.05, L_p=0.64, L=2.462, speeds_kmh=(10, 20, 30), t_end=2.0
     return fig, axes
 
 
-def fig12_accelerations(runs: dict, t_window=(0.0, 2.5)):
-    """Fig. 12: rear (body above the rear axle), pelvis and head acceleration (g) per speed."""
-    from ..plotting import subplots
+def fig12_accelerations(runs: dict, t_window=(0.0, 2.5), extremes: dict | None = None):
+    """Fig. 12: rear (body above the rear axle), pelvis and head acceleration (g) per speed.
+
+    ``extremes``: ``{speed_kmh: {point: (min, max)}}`` in g, up positive, the published
+    extreme accelerations (Sec. 5 gives the rear and the head at 30 km/h), marked as bands.
+    """
+    from ..plotting import mark_published, subplots
 
     fig, axes = subplots(len(runs), 1, sharex=True, figsize=(6.4, 6.0),
                          squeeze=False)
     for ax, (v, res) in zip(axes[:, 0], runs.items()):
+        colors = {}
         for point, col in POINTS.items():
-            ax.plot(res.index, res[col] / G_N, lw=1, label=point)
+            line, = ax.plot(res.index, res[col] / G_N, lw=1, label=point)
+            colors[point] = line.get_color()
+        for point, band in (extremes or {}).get(v, {}).items():
+            mark_published(ax, band, f"Sec. 5, {point} extremes", color=colors[point])
         ax.set_ylabel("acceleration [g]")
         ax.set_title(f"{v} km/h (up positive)", fontsize=9)
         ax.set_xlim(*t_window)
-    axes[0, 0].legend(fontsize=8, ncol=3)
+        ax.legend(fontsize=6, ncol=2)
     axes[-1, 0].set_xlabel("t [s]")
     fig.tight_layout()
     return fig, axes
 
 
-def fig_speed_sweep(sweep: pd.DataFrame, published: dict | None = None):
-    """Peak-to-peak accelerations (g) and rear force (N) against speed, with Sec. 5 points.
+def fig_speed_sweep(sweep: pd.DataFrame, published: dict | None = None,
+                    ranges: dict | None = None):
+    """Peak-to-peak accelerations (g) and rear force (N) against speed, with the Sec. 5 values
+    marked at their nominal speeds ("published, Sec. 5") and our range over the assumptions.
 
-    ``published``: ``{speed_kmh: {quantity: value}}`` drawn as markers at the nominal speeds.
+    ``published``: ``{speed_kmh: {quantity: value}}``; ``ranges``: ``{(speed_kmh, quantity):
+    (lo, hi)}`` (the ledger's ``ours_lo``, ``ours_hi``), drawn as bars beside the markers.
     """
-    from ..plotting import subplots
+    from ..plotting import mark_published, subplots
 
     fig, (ax1, ax2) = subplots(1, 2, figsize=(9.0, 3.4))
     for q, label in (("a_rear_pp", "rear body"), ("a_pelvis_pp", "pelvis"),
                      ("a_head_pp", "head")):
         line, = ax1.plot(sweep.index, sweep[q], label=label)
         for v, vals in (published or {}).items():
-            ax1.plot(v, vals[q], "o", color=line.get_color(), mfc="none")
+            mark_published(ax1, vals[q], f"Sec. 5, {label}", at=v, color=line.get_color(),
+                           ours=(ranges or {}).get((v, q)))
     ax2.plot(sweep.index, sweep["F_rear_pp"], label="rear suspension force")
     for v, vals in (published or {}).items():
-        ax2.plot(v, vals["F_rear_pp"], "ko", mfc="none")
+        mark_published(ax2, vals["F_rear_pp"], "Sec. 5", at=v, color="k",
+                       ours=(ranges or {}).get((v, "F_rear_pp")))
     ax1.set_ylabel("peak-to-peak acceleration [g]")
     ax2.set_ylabel("peak-to-peak force [N]")
     for ax in (ax1, ax2):
         ax.set_xlabel("speed [km/h]")
-    ax1.legend(fontsize=8, title="lines: model, o: Sec. 5 at nominal speed", title_fontsize=8)
+        ax.legend(fontsize=6)
     ax1.set_title("Sec. 5 accelerations vs model speed sweep", fontsize=9)
     ax2.set_title("Sec. 5 rear force vs model speed sweep", fontsize=9)
     fig.tight_layout()
@@ -479,9 +552,9 @@ def fig13_14(table: pd.DataFrame, source: str = "measured"):
 
 
 __all__ = ["CHANNEL_SIM", "FIG13_POINTS", "FORCE_CANDIDATES", "POINTS", "SEC5_DEFINITIONS",
-           "add_derived", "aligned_vertical", "as_simulated", "bump_eq1", "bump_profile",
-           "compare_maxima", "fig07_profiles", "fig12_accelerations", "fig13_14",
-           "fig_measured_overlay", "fig_speed_sweep", "force_table", "infer_speed",
-           "load_recordings", "peak_table", "published_sec5", "road_inputs", "run_shifts",
-           "run_speeds", "sec5_metrics", "speed_sweep", "static_axle_loads", "total_mass",
-           "with_printed_rear_sign"]
+           "SWEEP_OUTPUTS", "add_derived", "aligned_vertical", "as_simulated", "bump_eq1",
+           "bump_profile", "compare_maxima", "crossing_speed", "fig07_profiles",
+           "fig12_accelerations", "fig13_14", "fig_measured_overlay", "fig_speed_sweep",
+           "force_table", "infer_speed", "load_recordings", "peak_table", "published_sec5",
+           "road_inputs", "run_shifts", "run_speeds", "sec5_metrics", "sec5_sweep", "speed_sweep",
+           "static_axle_loads", "total_mass", "with_printed_rear_sign", "with_rear_body"]
