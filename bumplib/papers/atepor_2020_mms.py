@@ -422,10 +422,27 @@ def plot_frc(ax, df: pd.DataFrame, column: str = "a", scale: float = 1e3, label=
     return line
 
 
-def sweep_figure(curves: dict, sweeps: dict, title: str, column: str = "a"):
+#: the peak amplitudes Sec. 5.1 prints for Figs 4-6 (m): hump -> (value, figure)
+PUBLISHED_PEAKS = {"circular hump": (13.5e-3, "Fig. 4"), "speed bump": (13.0e-3, "Fig. 5"),
+                   "trapezoidal hump": (10.5e-3, "Fig. 6")}
+
+
+def mark_peaks(ax, ours=None):
+    """Mark the three published peak amplitudes of Figs 4-6 (mm) on a panel, and our peak over
+    the assumptions' range (``ours``: (lo, hi) in m, the ledger's ours_lo, ours_hi)."""
+    from ..plotting import mark_published
+
+    for k, (h, (v, fig)) in enumerate(PUBLISHED_PEAKS.items()):
+        mark_published(ax, 1e3 * v, f"{fig}, {h}", color=f"C{k}", lw=0.9,
+                       ours=None if ours is None or k else tuple(1e3 * x for x in ours))
+
+
+def sweep_figure(curves: dict, sweeps: dict, title: str, column: str = "a",
+                 published: bool = False, ours=None):
     """FRC(s) with up/down stepped-sine sweep points; ``sweeps = {label: (up, down)}``.
 
     Steps flagged by :func:`settled` as not settled are marked with a black x.
+    ``published=True`` marks the peaks of Figs 4-6 (:func:`mark_peaks`, with ``ours``).
     """
     from ..plotting import subplots
 
@@ -442,6 +459,8 @@ def sweep_figure(curves: dict, sweeps: dict, title: str, column: str = "a"):
             if len(bad):
                 ax.plot(bad["Omega"], bad["x2_amp"] * 1e3, "kx", ms=6,
                         label=f"not settled {label}".strip())
+    if published:
+        mark_peaks(ax, ours)
     ax.axvspan(*WINDOW, color="0.9", zorder=0)
     ax.set_xlabel("Ω [rad/s]  (σ = Ω − ωn)")
     ax.set_ylabel("wheel amplitude [mm]")
@@ -476,15 +495,19 @@ def fold_steps(curve: pd.DataFrame, sweeps: dict, Omega_min: float) -> pd.DataFr
     return rows.set_index("Ω [rad/s]")
 
 
-def frc_figure(frc: dict, sets, curve_demo: pd.DataFrame, jumps_demo: pd.DataFrame):
+def frc_figure(frc: dict, sets, curve_demo: pd.DataFrame, jumps_demo: pd.DataFrame,
+               ours=None):
     """cf. Figs 4-6: MMS curves for each parameter set (three humps each; ``frc[(set, hump)]``)
-    and, last panel, the illustration set with its unstable branch and jump arrows."""
+    with the published peaks of Figs 4-6 marked (:func:`mark_peaks`; ``ours``: our peak over
+    the assumptions' range, m) and, last panel, the illustration set with its unstable branch
+    and jump arrows."""
     from ..plotting import subplots
 
     fig, axes = subplots(1, len(sets) + 1, figsize=(12, 3.3))
     for ax, s in zip(axes[:-1], sets):
         for h in HUMPS:
             plot_frc(ax, frc[(s, h)], label=h)
+        mark_peaks(ax, ours)
         mu_wn = frc_params(sets[s], 1.0)["mu"] / frc_params(sets[s], 1.0)["wn"]
         note = f"\nMMS outside its validity: μ/ωn = {mu_wn:.1f}" if mu_wn > 1 else ""
         ax.set_title(f"{s} set, Y = H/2 (three curves coincide){note}", fontsize=9)
@@ -533,8 +556,8 @@ def frc_summary(sets: dict, Y_by_hump: dict) -> tuple:
     return curves, pd.DataFrame(rows).set_index(["set", "hump"])
 
 
-__all__ = ["TAB3", "derived_eta", "eta_diff", "fold_steps", "frc_figure", "frc_params",
-           "frc_summary", "frequency_response_curve", "harmonic_sweep", "hysteresis_summary",
-           "jump_bracket", "jump_points", "mms_amplitude", "multiple_scales", "plot_frc",
-           "printed_eta", "published_tab3", "settled", "sweep_figure", "tab3_residuals",
-           "up_down_sweep"]
+__all__ = ["PUBLISHED_PEAKS", "TAB3", "derived_eta", "eta_diff", "fold_steps", "frc_figure",
+           "frc_params", "frc_summary", "frequency_response_curve", "harmonic_sweep",
+           "hysteresis_summary", "jump_bracket", "jump_points", "mark_peaks", "mms_amplitude",
+           "multiple_scales", "plot_frc", "printed_eta", "published_tab3", "settled",
+           "sweep_figure", "tab3_residuals", "up_down_sweep"]

@@ -318,6 +318,37 @@ def peak_ratios(model, shape: str, length: float | None = None, speeds_kmh=SPEED
                         ).set_index("speed_kmh")
 
 
+def scaled_cases(model, shape: str, length: float | None = None, heights=HEIGHTS,
+                 speeds_kmh=SPEEDS_KMH, dt: float = 2e-3, settle: float = 6.0,
+                 h_ref: float = 0.1) -> tuple:
+    """Every height × speed case of one road input from one run per speed (the model is
+    linear: the response to a bump of height h is h/h_ref times that to h_ref; the
+    fixed-chord arc only nearly).  Returns ``(metrics, lobes)``:
+
+    ``metrics`` indexed by (height, speed_kmh): :func:`case_metrics` (peak, t_peak, die_2pct,
+    die_5pct, die_05mm; the absolute ±0.5 mm band is scaled to each height) and ``lifts``
+    (a tyre's total force becomes tensile at that height: static load + h/h_ref × the
+    minimum dynamic force < 0); ``lobes[(height, speed)]`` the :func:`secondary_extrema`.
+    """
+    tyres = [f"tyre_force_{w}" for w in WHEELS]
+    ref = run_cases(model, [h_ref], speeds_kmh, shape, length, dt, settle,
+                    outputs=("z", *tyres))
+    static = np.array([model.outputs[o].static for o in tyres])
+    rows, lob = {}, {}
+    for v, g in ref.groupby("speed_kmh", sort=True):
+        f_min = g[tyres].min().to_numpy()
+        for h in heights:
+            k = h / h_ref
+            gh = g.assign(z=g["z"] * k)
+            m = case_metrics(gh, shape, h)
+            m["lifts"] = bool(np.any(static + k * f_min < 0))
+            rows[(h, v)] = m
+            lob[(h, v)] = secondary_extrema(gh)
+    out = pd.DataFrame.from_dict(rows, orient="index")
+    out.index = pd.MultiIndex.from_tuples(out.index, names=["height", "speed_kmh"])
+    return out, lob
+
+
 def misfit(ratios: pd.Series, published: pd.DataFrame | None = None) -> float:
     """RMS relative error of the 30 peak displacements predicted as ``ratio(speed)·height``."""
     pub = published_main() if published is None else published
@@ -393,9 +424,16 @@ def time_rms(t_model: pd.Series, x0: float, published: pd.DataFrame | None = Non
 # figures
 
 def figure_grid(tidy: pd.DataFrame, column: str = "z", scale: float = 1e3,
-                unit: str = "mm", t_max: float = 6.0, title: str | None = None):
-    """Figs 3-8 in one grid: one panel per bump height, the five speeds overlaid."""
-    from ..plotting import subplots
+                unit: str = "mm", t_max: float = 6.0, title: str | None = None,
+                published: pd.DataFrame | None = None, ranges: dict | None = None):
+    """Figs 3-8 in one grid: one panel per bump height, the five speeds overlaid.
+
+    ``published``: the rows of Tables 2-7 (:func:`published_tables`), marked at their printed
+    (time, amplitude) in the colour of their speed ("published, Tab. N"; the paper's time
+    origin is unknown); ``ranges``: ``{(height, speed_kmh): (lo, hi)}``, our peak over the
+    assumptions' range (m), drawn as a bar at the published maximum's time.
+    """
+    from ..plotting import mark_published, subplots
 
     heights = sorted(tidy["height"].unique())
     ncols = 3
@@ -405,7 +443,15 @@ def figure_grid(tidy: pd.DataFrame, column: str = "z", scale: float = 1e3,
     for ax, h, fig_no in zip(axes.flat, heights, range(3, 3 + len(heights))):
         g = tidy[tidy["height"] == h]
         for v, gv in g.groupby("speed_kmh"):
-            ax.plot(gv["t_bump"], gv[column] * scale, lw=1, label=f"{v} km/h")
+            line, = ax.plot(gv["t_bump"], gv[column] * scale, lw=1, label=f"{v} km/h")
+            if published is None:
+                continue
+            rows = published[np.isclose(published["height"], h) & (published["speed_kmh"] == v)]
+            for _, r in rows.sort_values("row").iterrows():
+                ours = (ranges or {}).get((h, v)) if r["row"] == 0 else None
+                mark_published(ax, r["amplitude"] * scale, r["table"], at=r["time"],
+                               color=line.get_color(),
+                               ours=None if ours is None else tuple(scale * x for x in ours))
         ax.axhline(h * scale, color="k", lw=0.6, ls=":", label="bump height")
         ax.set_title(f"Fig. {fig_no}: bump {h:.3f} m", fontsize=10)
         ax.set_xlim(-LEAD_TIME, t_max)
@@ -498,5 +544,5 @@ __all__ = ["HEIGHTS", "IRC99_CHORD", "LEAD_TIME", "SHAPES", "SPEEDS_KMH", "body_
            "corner_damping_ratio", "coupled_coordinates", "event_length", "figure_grid",
            "final_height", "fit_grid", "linear_floor", "lobes", "misfit", "peak_ratios",
            "published_main", "published_tables", "published_text", "published_text_dieout",
-           "run_case", "run_cases", "secondary_extrema", "settling_time", "summarise",
-           "time_offset_fit", "time_rms"]
+           "run_case", "run_cases", "scaled_cases", "secondary_extrema", "settling_time",
+           "summarise", "time_offset_fit", "time_rms"]

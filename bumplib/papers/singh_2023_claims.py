@@ -109,49 +109,88 @@ def case_id(table: str, height: float, speed_kmh) -> str:
 # --------------------------------------------------------------------------------------------
 # ledger rows of Tables 2-7
 
+#: what every row of the tables rests on (ids of data/assumptions/singh_2023.csv)
+INPUT = ["bump-shape", "k_t", "both-tracks", "c-unit", "c_t", "per-wheel"]
+#: and its times on these
+TIMES = ["time-origin"]
+DIE_OUT = {"2pct": "die_2pct", "5pct": "die_5pct", "0.5mm": "die_05mm"}
+
+
+def _lift_note(key, lift, variants) -> str:
+    """Why the linear model is not valid for a case ("" if it is): a wheel lifts off in the
+    case itself, or under some of the plausible road inputs."""
+    if key in lift:
+        return "a wheel lifts off in this case (tensile tyre force): the linear model is not valid"
+    n = sum(bool(v.loc[key, "lifts"]) for v in variants)
+    if n:
+        return (f"a wheel lifts off under {n} of the {len(variants)} plausible road inputs: the "
+                "linear model is not valid there")
+    return ""
+
+
+def _shifted(times, speed_kmh, runups) -> list:
+    """Times (s) plus every plausible run-up x0/V (the paper's unknown time origin)."""
+    V = speed_kmh / 3.6
+    return [t + x0 / V for t in times for x0 in runups if np.isfinite(t)]
+
+
 def claim_first_rows(led, base: pd.DataFrame, tol: float, note: str, lift=(),
-                     flagged: dict | None = None) -> list:
+                     flagged: dict | None = None, variants=(), runups=(0.0,)) -> list:
     """Ledger rows for the 30 first rows of Tables 2-7 (peak and "Time"); returns their ids.
 
     Published maximum ↔ our peak of z; published Time ↔ our ±2 % die-out time
-    (``base`` from :func:`summarise`).  A value the paper contradicts (:func:`flag_rows`) is
-    ``not-reproducible``; ``lift`` holds the (height, speed) cases with wheel lift-off.
+    (``base`` from :func:`summarise`).  ``variants``: the case metrics under every plausible
+    road input (:func:`~bumplib.papers.singh_2023.scaled_cases`), the rows' ranges; the time
+    ranges also cover every die-out definition and every plausible run-up (``runups``, m).
+    A value the paper contradicts (:func:`flag_rows`) is ``not-reproducible``; so is a case
+    in which a wheel lifts off (``lift``: the (height, speed) cases of the nominal input) or
+    would under some plausible input (the linear model is not valid there).
     """
     flagged = flag_index() if flagged is None else flagged
     ids = []
     for (h, v), row in published_main().iterrows():
         ours, tab, cid = base.loc[(h, v)], row["table"], case_id(row["table"], h, v)
         anote = flag_note(flagged, tab, h, v, 0, "amplitude")
-        lift_txt = (" Wheel lift-off in this case (linear model not physical there)."
-                    if (h, v) in lift else "")
+        domain = _lift_note((h, v), lift, variants)
         led.claim(cid + "_peak", tab, f"max body displacement, {h:.3f} m bump, {v} km/h", "m",
                   row["amplitude"], ours["peak"], tol,
-                  (f"Paper contradicts itself ({anote}). " if anote else "") + note + lift_txt,
-                  status="not-reproducible" if anote else None)
+                  (f"Paper contradicts itself ({anote}). " if anote else "") + note,
+                  status="not-reproducible" if anote else None, depends_on=INPUT,
+                  ours_range=[m.loc[(h, v), "peak"] for m in variants] or None,
+                  outside_domain=domain)
         tnote = "; ".join(n for n in (flag_note(flagged, tab, h, v, 0, "time"),
                                       flag_note(flagged, tab, h, v, 0, "die-out")) if n)
+        times = _shifted([m.loc[(h, v), col] for m in variants for col in DIE_OUT.values()],
+                         v, runups)
         led.claim(cid + "_dieout", tab, f"die-out time (±2 % settling), {h:.3f} m bump, {v} km/h",
                   "s", row["time"], ours["die_2pct"], tol,
                   (f"Paper contradicts itself ({tnote}). " if tnote else "")
                   + "Paper's time origin unknown; ours from the front wheels reaching the bump. "
-                  + note, status="not-reproducible" if tnote else None)
+                  + note, status="not-reproducible" if tnote else None,
+                  depends_on=INPUT + ["dieout-def"] + TIMES, ours_range=times or None,
+                  outside_domain=domain)
         ids += [cid + "_peak", cid + "_dieout"]
     return ids
 
 
 def claim_further_rows(led, runs: pd.DataFrame, base: pd.DataFrame, tol: float, note: str,
-                       flagged: dict | None = None) -> list:
+                       flagged: dict | None = None, lift=(), variants=(), lobes_of=(),
+                       runups=(0.0,)) -> list:
     """Ledger rows for the further amplitude/time pairs of Tables 5-6; returns their ids.
 
     Row k ↔ lobe k after the maximum (:func:`secondary_extrema` of the case in ``runs``); a
-    printed "0.000 m" row ↔ our ±0.5 mm time (``base["die_05mm"]``); a row the paper
-    contradicts is ``not-reproducible``, as is a row later than our last lobe.
+    printed "0.000 m" row ↔ our ±0.5 mm time (``base["die_05mm"]``).  ``variants`` /
+    ``lobes_of``: the case metrics and lobes under every plausible road input (the ranges;
+    times also over ``runups``).  A row the paper contradicts is ``not-reproducible``, as is
+    a row later than our last lobe (under any plausible input) and a case with lift-off.
     """
     flagged = flag_index() if flagged is None else flagged
     tabs = published_tables()
     ids = []
     for (tab, h, v), g in tabs[tabs["row"] > 0].groupby(["table", "height", "speed_kmh"]):
         ours = secondary_extrema(runs[(runs["height"] == h) & (runs["speed_kmh"] == v)])
+        domain = _lift_note((h, v), lift, variants)
+        deps = INPUT + ["lobe-reading"]
         for _, r in g.iterrows():
             k = int(r["row"])
             cid = f"{case_id(tab, h, v)}_row{k}"
@@ -161,7 +200,7 @@ def claim_further_rows(led, runs: pd.DataFrame, base: pd.DataFrame, tol: float, 
                     led.claim(f"{cid}_{q}", tab, f"extremum {k} {q}, {h:.3f} m, {v} km/h", unit,
                               r[q], float(ours[col].get(k, np.nan)), tol,
                               "Paper contradicts itself: " + "; ".join(bad),
-                              status="not-reproducible")
+                              status="not-reproducible", depends_on=deps, outside_domain=domain)
                     ids.append(f"{cid}_{q}")
                 continue
             if r["amplitude"] == 0:
@@ -169,16 +208,27 @@ def claim_further_rows(led, runs: pd.DataFrame, base: pd.DataFrame, tol: float, 
                           f"time |z| < 0.5 mm (row {k} '0.000 m'), {h:.3f} m, {v} km/h", "s",
                           r["time"], base.loc[(h, v), "die_05mm"], tol,
                           "Printed 0.000 m read as |z| < 0.5 mm; ours from the bump contact. "
-                          + note)
+                          + note, depends_on=deps + TIMES,
+                          ours_range=_shifted([m.loc[(h, v), "die_05mm"] for m in variants],
+                                              v, runups) or None, outside_domain=domain)
                 ids.append(f"{cid}_time")
                 continue
             have = k in ours.index
+            have_all = all(k in lb.index for lb in (lob[(h, v)] for lob in lobes_of))
             for q, unit, col in (("amplitude", "m", "z"), ("time", "s", "t")):
+                vals = [float(lb[(h, v)].loc[k, col]) for lb in lobes_of
+                        if k in lb[(h, v)].index]
+                if q == "time":
+                    vals = _shifted(vals, v, runups)
+                why = ("" if have else "our response has no lobe this late. ") + (
+                    "" if have_all else "under some plausible road inputs our response has no "
+                    "lobe this late. ")
                 led.claim(f"{cid}_{q}", tab, f"extremum {k} {q}, {h:.3f} m, {v} km/h", unit, r[q],
                           float(ours.loc[k, col]) if have else np.nan, tol,
-                          ("" if have else "our response has no lobe this late. ")
-                          + "Lobe k after the maximum; printed to 1 mm / 0.1 s. " + note,
-                          status=None if have else "not-reproducible")
+                          why + "Lobe k after the maximum; printed to 1 mm / 0.1 s. " + note,
+                          status=None if have and have_all else "not-reproducible",
+                          depends_on=deps + (TIMES if q == "time" else []),
+                          ours_range=(vals or None) if have else None, outside_domain=domain)
                 ids.append(f"{cid}_{q}")
     return ids
 
@@ -238,5 +288,6 @@ def errata_summary(errata: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame.from_dict(rows, orient="index").rename_axis("group")
 
 
-__all__ = ["ERRATA_GROUPS", "case_id", "claim_first_rows", "claim_further_rows", "errata_group",
-           "errata_summary", "flag_index", "flag_note", "flag_rows"]
+__all__ = ["DIE_OUT", "ERRATA_GROUPS", "INPUT", "TIMES", "case_id", "claim_first_rows",
+           "claim_further_rows", "errata_group", "errata_summary", "flag_index", "flag_note",
+           "flag_rows"]
