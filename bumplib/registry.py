@@ -49,8 +49,9 @@ class Paper:
 
     @property
     def assumptions_file(self) -> Path | None:
-        """``data/assumptions/<id>.csv`` (the assumptions table of the claims ledger v2), None
-        until it exists; today the assumptions live in the TOML's ``[assumptions]``."""
+        """``data/assumptions/<id>.csv``: every choice the reproduction made, cited by the claims
+        ledger (``depends_on``, ``used_for``) and the TOML's ``[assumptions]``; None if the
+        paper has none (:mod:`bumplib.assumptions`)."""
         path = data_dir() / "assumptions" / f"{self.id}.csv"
         return path if path.exists() else None
 

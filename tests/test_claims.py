@@ -82,7 +82,8 @@ def test_ranges_hold_our_value(path):
         try:
             lo, hi, ours = float(lo), float(hi), float(ours)
         except (TypeError, ValueError):
-            assert {lo, hi} <= {"yes", "no"} and (lo == "yes") <= (ours == "yes") <= (hi == "yes"), r["id"]
+            assert {lo, hi} <= {"yes", "no"}, r["id"]
+            assert (lo == "yes") <= (ours == "yes") <= (hi == "yes"), r["id"]
             continue
         assert lo <= ours * (1 + 1e-9) + 1e-12 and ours <= hi * (1 + 1e-9) + 1e-12, r["id"]
         assert assumptions.split_ids(r["depends_on"]), f"{r['id']}: a range without assumptions"
@@ -162,7 +163,8 @@ def test_status_rule_examples():
     assert ledger.status_problem({**base, "status": "reproduced"}).startswith("reproduced rests")
     flip = {**base, "ours_lo": 4.3, "ours_hi": 16.9}
     assert ledger.expected_status(flip) == "not-reproducible"
-    assert "columns give not-reproducible" in ledger.status_problem({**flip, "status": "reproduced"})
+    problem = ledger.status_problem({**flip, "status": "reproduced"})
+    assert "columns give not-reproducible" in problem
     assert ledger.status_problem({**flip, "status": "not-reproducible"}) == ""
     assert ledger.status_problem({**flip, "used_for": "p", "status": "reproduced"}) \
         .endswith("it is calibrated")

@@ -116,8 +116,10 @@ def test_parameter_table_states_unit_and_basis_of_every_value(params):
     assert (tab["unit"] != "?").all(), tab.index[tab["unit"] == "?"].tolist()
     assert tab["basis"].str.strip().str.len().gt(0).all()
     assert set(tab.index[tab["calibrated"]]) == set(cf.FITTED)
-    marked = {n for n in tab.index if "CALIBRATED" in tab.loc[n, "basis"]}
-    assert marked == set(cf.FITTED)  # the TOML marks exactly the fitted values
+    kind = {n: bl.assumptions.row("comsol_full_car", tab.loc[n, "assumption id"])["kind"]
+            for n in tab.index}
+    fitted = {n for n, k in kind.items() if k == "fitted"}
+    assert fitted == set(cf.FITTED)  # the TOML cites a 'fitted' assumption for exactly these
 
 
 def test_apparent_frequency_of_a_pure_harmonic_is_its_frequency():
@@ -135,3 +137,28 @@ def test_apparent_frequency_of_a_pure_harmonic_is_its_frequency():
                                            (1.914, "worse than so-so"), (2.2, "terrible")])
 def test_de_winkel_label(a_peak, label):
     assert cf.de_winkel_label(a_peak) == label
+
+
+def test_car_samples_are_seeded_and_inside_the_plausible_ranges(params):
+    """The Monte Carlo over the reconstructed car (issue 19): row 0 the nominal car, every
+    value inside its assumption's range, the same draws on every run, b = wheelbase - a."""
+    a = cf.car_samples(params, n=8)
+    b = cf.car_samples(params, n=8)
+    pd.testing.assert_frame_equal(a, b)
+    assert a.iloc[0]["K_s1"] == params["K_s1"] and len(a) == 9
+    for aid, keys in cf.CAR.items():
+        lo, hi = bl.assumptions.bounds("comsol_full_car", aid)
+        for k in keys:
+            assert a[k].between(lo, hi).all(), k
+    np.testing.assert_allclose(a["a"] + a["b"], cf.WHEELBASE)
+    assert (a["K_s1"] == a["K_s2"]).all()                  # left = right (symmetric)
+
+
+def test_jerk_reducer_is_comfort_jerk():
+    t = np.arange(0, 2, 1e-3)
+    y = np.vstack([np.sin(5 * t), np.sin(9 * t)])
+    red = cf.jerk_reducer(200.0, 10.0)(y, t)
+    for row, val in zip(y, red):
+        expect = bl.comfort.jerk(bl.comfort.resample(pd.Series(row, index=t), 200.0),
+                                 cutoff=10.0).abs().max()
+        assert val == pytest.approx(expect)

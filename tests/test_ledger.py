@@ -49,7 +49,8 @@ def test_a_verdict_must_hold_over_the_whole_range(demo_paper):
     led = bl.Ledger(demo_paper)
     inside = led.claim("in", "Fig. 1", "x", "mm", 10.0, 10.2, 0.05, depends_on=["L"],
                        ours_range=[9.8, 10.4])
-    assert inside["status"] == "reproduced" and (inside["ours_lo"], inside["ours_hi"]) == (9.8, 10.4)
+    assert inside["status"] == "reproduced"
+    assert (inside["ours_lo"], inside["ours_hi"]) == (9.8, 10.4)
     out = led.claim("out", "Fig. 1", "x", "mm", 10.0, 13.0, 0.05, depends_on=["L"],
                     ours_range=[12.0, 15.0])
     assert out["status"] == "differs"
@@ -78,7 +79,8 @@ def test_qualitative_verdicts_over_the_criterion_choices(demo_paper):
     assert led.check("none", "Sec. 3", "s", False, depends_on=["L"],
                      holds_over=[False])["status"] == "differs"
     some = led.check("some", "Sec. 3", "s", True, depends_on=["L"], holds_over=[True, False])
-    assert some["status"] == "not-reproducible" and (some["ours_lo"], some["ours_hi"]) == ("no", "yes")
+    assert some["status"] == "not-reproducible"
+    assert (some["ours_lo"], some["ours_hi"]) == ("no", "yes")
     assert "holds for some variants" in some["explanation"]
     with pytest.raises(ValueError, match="no range"):
         led.check("unvaried", "Sec. 3", "s", True, depends_on=["L"])
@@ -127,7 +129,8 @@ def test_findings_are_kept_apart_and_counted(demo_paper, tmp_path, monkeypatch):
     led.save(root)
     claims = pd.read_csv(root / "results" / "claims" / "demo.csv")
     findings = pd.read_csv(root / "results" / "findings" / "demo.csv")
-    assert list(claims.columns) == ledger.COLUMNS and list(findings.columns) == ledger.FINDING_COLUMNS
+    assert list(claims.columns) == ledger.COLUMNS
+    assert list(findings.columns) == ledger.FINDING_COLUMNS
     text = ledger.build_report(root)
     assert "| demo | 4 | 1 / 0 / 0 | 1 / 0 / 0 | 1 | 1 / 0 / 0 | 1 |" in text
     assert "# Findings (not claims of the papers)" in text and "| tyres | Eq. (1) |" in text
@@ -159,7 +162,8 @@ def test_report_lists_every_claim(tmp_path):
     led.frame().to_csv(tmp_path / "results" / "claims" / "p1.csv", index=False)
     text = ledger.build_report(tmp_path)
     assert "| p1 | 1 | 1 / 0 / 0 | 0 / 0 / 0 | 0 | 0 / 0 / 0 | 0 |" in text
-    assert "| a | Tab. 1 | x | mm | 10 | 10.2 |  |  | 0.02 | 0.05 | reproduced |  |  | why |" in text
+    assert ("| a | Tab. 1 | x | mm | 10 | 10.2 |  |  | 0.02 | 0.05 | reproduced |  |  | why |"
+            in text)
 
 
 @pytest.mark.parametrize("bad", [float("nan"), float("inf"), -float("inf")])

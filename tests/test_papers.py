@@ -81,3 +81,27 @@ def test_system_symbols_by_name():
     assert s.symbols["M"] in s.parameters
     assert s.symbols["Z"] == s.coordinates[0] and s.symbols["q_1L"] == s.inputs[0]
     assert isinstance(pd.Series(s.symbols), pd.Series)
+
+
+def test_mark_published_labels_the_published_value_and_our_range():
+    """plotting.mark_published (issue 19): a level, a band or a marker labelled
+    'published, <source>', our range beside it, one legend entry per label."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from bumplib import plotting
+
+    fig, ax = plotting.subplots()
+    ax.plot([0, 1], [0, 1])
+    level = plotting.mark_published(ax, 8.5, "Fig. 19", both_signs=True, ours=(4.0, 5.0))
+    assert len(level) == 4                       # ±8.5 and our range at ± (4, 5)
+    band = plotting.mark_published(ax, (-600.0, 800.0), "Fig. 27")
+    marker = plotting.mark_published(ax, 2914.0, "Sec. 5", at=10.0, ours=(3452.0, 3649.0))
+    labels = [h.get_label() for h in ax.get_lines() + list(ax.collections) + list(ax.patches)]
+    assert labels.count("published, Fig. 19") == 1 and "published, Fig. 27" in labels
+    assert "published, Sec. 5" in labels and len(band) == 1 and len(marker) == 2
+    assert plotting.mark_published(ax, None, "x", ours=(1.0, 2.0))      # our range alone
+    with pytest.raises(ValueError, match="orientation"):
+        plotting.mark_published(ax, 1.0, "x", orientation="diagonal")
+    import matplotlib.pyplot as plt
+    plt.close(fig)

@@ -196,13 +196,37 @@ def test_claim_first_rows_statuses():
     pub = S.published_main()
     base = pd.DataFrame({"peak": pub.index.get_level_values("height").to_numpy(float),
                          "die_2pct": pub["time"].to_numpy(float)}, index=pub.index)
+    # one 'plausible input' equal to the published values, every die-out definition alike
+    same = base.assign(die_5pct=base["die_2pct"], die_05mm=base["die_2pct"], lifts=False)
     led = bl.Ledger("singh_2023")
-    ids = SC.claim_first_rows(led, base, 0.10, "test")
+    ids = SC.claim_first_rows(led, base, 0.10, "test", lift={(0.025, 50)}, variants=[same])
     fr = led.frame().set_index("id")
     assert len(ids) == 60 and set(ids) == set(fr.index)
     # Tab. 7 125 km/h peak: text says 0.42 m -> contradiction; 0.100 m / 25 km/h die-out: two times
     assert fr.loc["tab7_h150_v125_peak", "status"] == "not-reproducible"
     assert fr.loc["tab5_h100_v25_dieout", "status"] == "not-reproducible"
-    # an unflagged die-out row equal to the published value is reproduced
+    # an unflagged die-out row equal to the published value over the whole range is reproduced
     assert fr.loc["tab2_h025_v25_dieout", "status"] == "reproduced"
-    assert (fr["status"] == "not-reproducible").sum() == 4 + 6   # 4 peaks, 6 die-out times
+    # a case with lift-off is outside the linear model's domain
+    assert fr.loc["tab2_h025_v50_peak", "status"] == "not-reproducible"
+    assert fr.loc["tab2_h025_v50_peak", "outside_domain"].startswith("a wheel lifts off")
+    # 4 peaks and 6 die-out times the paper contradicts, both rows of the case with lift-off
+    assert (fr["status"] == "not-reproducible").sum() == 4 + 6 + 2
+    # a range that reaches outside the tolerance makes the row not reproducible
+    wide = same.assign(peak=same["peak"] * 1.5)
+    led2 = bl.Ledger("singh_2023")
+    SC.claim_first_rows(led2, base, 0.10, "test", variants=[same, wide])
+    assert led2.frame().set_index("id").loc["tab2_h025_v25_peak", "status"] == "not-reproducible"
+
+
+def test_scaled_cases_match_a_direct_run(model):
+    """One run at 0.1 m scaled to another height gives that height's metrics (the model is
+    linear), and the lift-off flag follows the scaled tyre force."""
+    metrics, lobes = S.scaled_cases(model, "haversine", 3.7, heights=(0.05,), speeds_kmh=(50,),
+                                    dt=2e-3)
+    direct = S.case_metrics(S.run_case(model, 0.05, 50, "haversine", 3.7, dt=2e-3), "haversine",
+                            0.05)
+    for k in ("peak", "t_peak", "die_2pct", "die_5pct", "die_05mm"):
+        assert metrics.loc[(0.05, 50), k] == pytest.approx(direct[k], rel=1e-9, abs=1e-9), k
+    assert isinstance(metrics.loc[(0.05, 50), "lifts"], (bool, np.bool_))
+    assert (0.05, 50) in lobes

@@ -186,3 +186,17 @@ def test_infer_speed_refuses_a_bracket_without_crossing(params):
     m = skm.build(sk.as_simulated(params))
     with pytest.raises(ValueError, match="not crossed"):
         sk.infer_speed(m, "F_rear_pp", 1e6, (20.0, 21.0))
+
+
+def test_batched_sec5_sweep_equals_the_loop_and_finds_the_same_speeds(params):
+    """sk.sec5_sweep (one bl.sweep) gives the Sec. 5 metrics of sk.speed_sweep (a loop of
+    simulations), and crossing_speed the roots infer_speed finds by Brent's method."""
+    m = skm.build(sk.as_simulated(params))
+    loop = sk.speed_sweep(m, [10, 20, 30])
+    batch = sk.sec5_sweep(m, np.arange(5.0, 35.01, 0.25))
+    np.testing.assert_allclose(batch.loc[[10.0, 20.0, 30.0], loop.columns].to_numpy(),
+                               loop.to_numpy(), rtol=1e-9)
+    v20 = sk.crossing_speed(batch["F_rear_pp"], 4702.0, (20.5, 23.5))
+    assert v20 == pytest.approx(sk.infer_speed(m, "F_rear_pp", 4702.0, (20.5, 23.5)), abs=0.02)
+    with pytest.raises(ValueError, match="not crossed"):
+        sk.crossing_speed(batch["F_rear_pp"], 1e6, (5, 35))

@@ -145,3 +145,41 @@ def test_max_wheel_acceleration():
     df = pd.DataFrame({f"Z_{w}_ddot": [0.0, k + 1.0] for k, w in enumerate(vdm.WHEELS)})
     df["Z_2R_ddot"] = [-9.0, 0.0]
     assert vd.max_wheel_acceleration(df) == 9.0
+
+
+def test_unilateral_carries_the_state_to_an_off_grid_segment_end():
+    """Issue 19: a bump edge between two output times ended a segment at the last output
+    time before it, so the next segment started from a state of the past (0.8 % of the
+    COMSOL car's heave).  Without lift-off the unilateral run is the linear one."""
+    from bumplib.models import comsol_full_car as cfm
+    from bumplib.papers import comsol_full_car as cf
+
+    p = bl.load_params("comsol_full_car")
+    m = cfm.build(p)
+    prof = cf.single_bump("sine", p)            # 1.646 m at 10 m/s: edges off the 1 ms grid
+    lin = cf.run(m, prof, 10.0, 2.0, 1e-3)
+    nl = vd.simulate_unilateral(m, None, speed=10.0, t_end=2.0, dt=1e-3,
+                                profiles={"left": prof, "right": bl.roads.Profile([])})
+    assert min_tyre_forces(m, lin).min() > 0
+    for c in ("Z", "theta", "Z_u5", "F_s2", "floor_FR_acc"):      # outputs too
+        assert np.max(np.abs(nl[c] - lin[c])) < 1e-4 * np.max(np.abs(lin[c])), c
+
+
+def test_valid_run_switches_to_unilateral_tyres_only_where_a_wheel_lifts(model):
+    res, used = vd.valid_run(model, "semi-sine", t_end=3.0)
+    assert used == "linear"
+    res, used = vd.valid_run(model, "rectangle", t_end=3.0)
+    assert used == "unilateral tyres" and min_tyre_forces(model, res).min() >= -1e-6
+
+
+def test_spike_window_and_test_bump_dimensions():
+    t = np.arange(0, 10, 1e-3)
+    acc = pd.Series(np.where((t > 4) & (t < 5), np.sin(60 * t), 0.0), index=t)
+    t0, t1 = vd.spike_window(acc, 0.1, 0.1)
+    assert 3.9 < t0 < 4.1 and 4.9 < t1 < 5.1
+    b = vd.test_bump("trapezoid", ramp=0.08)
+    assert b.components[0].shape.length == pytest.approx(0.20)
+    with pytest.raises(ValueError, match="do not fit"):
+        vd.test_bump("trapezoid", ramp=0.15)
+    with pytest.raises(ValueError, match="has dimensions"):
+        vd.test_bump("semi-sine", ramp=0.1)
