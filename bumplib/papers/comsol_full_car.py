@@ -264,7 +264,7 @@ def sweep_car(model, profile, samples: pd.DataFrame, speed: float, t_end: float 
 
     cases = samples.assign(speed=speed)
     return sweep(model, cases, outputs=list(outputs), reducer=reducer, t_end=t_end, dt=dt,
-                 left=profile, right=roads.flat(), system=system(), progress=False)
+                 left=profile, right=roads.flat(), progress=False)
 
 
 def jerk_reducer(fs: float, cutoff):
