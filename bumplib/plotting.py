@@ -12,25 +12,39 @@ from . import files
 from .ledger import writing_enabled
 from .paths import repo_root
 
-#: the project style: screen resolution of a figure (saved PNGs use ``savefig``'s dpi) and
-#: the light grid every panel gets
-DPI = 80
+#: the project style, set by :func:`use_style` and used by :func:`subplots`: figures at 110 dpi
+#: on screen and in saved PNGs, every font at least 9 pt, a light grid on every panel
+DPI = 110
 GRID = {"alpha": 0.3}
+STYLE = {
+    "figure.dpi": DPI, "savefig.dpi": DPI,
+    "font.size": 10, "axes.titlesize": 11, "axes.labelsize": 10, "figure.titlesize": 11,
+    "xtick.labelsize": 9, "ytick.labelsize": 9, "legend.fontsize": 9,
+    "legend.title_fontsize": 9, "lines.linewidth": 1.3, "axes.grid": False,
+}
+
+
+def use_style():
+    """Set the project style (:data:`STYLE`) for every later figure: each notebook calls it
+    once, after its imports, so its own ``plt.subplots`` figures look like bumplib's."""
+    plt.rcParams.update(STYLE)
 
 
 def subplots(nrows: int = 1, ncols: int = 1, *, figsize=None, dpi: int = DPI,
              grid: bool = True, **kwargs):
-    """``plt.subplots`` in the project style: :data:`DPI` and a light :data:`GRID` on every
-    panel (``grid=False`` for images and bar charts that draw their own).  Every figure of
-    bumplib and its papers starts here; ``kwargs`` go to ``plt.subplots`` unchanged."""
-    fig, axes = plt.subplots(nrows, ncols, figsize=figsize, dpi=dpi, **kwargs)
+    """``plt.subplots`` in the project style: :data:`STYLE` (fonts ≥ 9 pt), :data:`DPI` and a
+    light :data:`GRID` on every panel (``grid=False`` for images and bar charts that draw
+    their own).  Every figure of bumplib and its papers starts here; ``kwargs`` go to
+    ``plt.subplots`` unchanged."""
+    with plt.rc_context(STYLE):
+        fig, axes = plt.subplots(nrows, ncols, figsize=figsize, dpi=dpi, **kwargs)
     if grid:
         for ax in np.atleast_1d(axes).flat:
             ax.grid(**GRID)
     return fig, axes
 
 
-def savefig(fig, paper: str, name: str, dpi: int = 110):
+def savefig(fig, paper: str, name: str, dpi: int = DPI):
     """Save ``fig`` as ``build/figures/<paper>/<name>.png`` under make reproduce; else None."""
     if not writing_enabled():
         return None
@@ -68,7 +82,7 @@ def time_panels(results, columns, labels=None, units=None, scale=None, title=Non
     for ax in axes[-1]:
         ax.set_xlabel("t [s]")
     if len(results) > 1 or next(iter(results)) is not None:
-        axes.flat[0].legend(fontsize=8, title=legend_title)
+        axes.flat[0].legend(title=legend_title)
     if title:
         fig.suptitle(title)
     fig.tight_layout()
@@ -85,7 +99,7 @@ def frequency_response(model, pairs, f=None, title=None, db=False):
     ax.set_xlabel("f [Hz]")
     ax.set_ylabel("|H|")
     ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=8)
+    ax.legend()
     if title:
         ax.set_title(title)
     fig.tight_layout()
@@ -152,12 +166,12 @@ def overlay_measured(rec, simulated=None, columns=("ax", "ay", "az"), sim_column
     for ax in axes.flat:
         for h, lab in zip(*ax.get_legend_handles_labels()):
             handles.setdefault(lab, h)
-    axes[0, 0].legend(list(handles.values()), list(handles), fontsize=8, loc="upper left")
+    axes[0, 0].legend(list(handles.values()), list(handles), loc="upper left")
     if title:
         fig.suptitle(title)
     fig.tight_layout()
     return fig, axes
 
 
-__all__ = ["DPI", "GRID", "frequency_response", "overlay_measured", "recording_label",
-           "savefig", "subplots", "time_panels"]
+__all__ = ["DPI", "GRID", "STYLE", "frequency_response", "overlay_measured", "recording_label",
+           "savefig", "subplots", "time_panels", "use_style"]

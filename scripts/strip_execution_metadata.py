@@ -1,13 +1,18 @@
 """Remove what differs between runs but is not a result, so `make reproduce` leaves no diff.
 
-Per-cell execution timestamps, and the Python patch version in the notebook metadata (the
-suite runs on Python 3.11-3.13; the stored notebooks should not change with it).
+Per-cell execution timestamps, the Python patch version in the notebook metadata (the
+suite runs on Python 3.11-3.13; the stored notebooks should not change with it), and the state
+of interactive widgets (the primer's bump explorer): its model ids are new random UUIDs on every
+run, so the stored notebook keeps only the widget's text form (which nbval compares; it skips
+the widget view anyway) and JupyterLab draws the widget again when the cell runs.
 """
 import sys
 
 import nbformat
 
 from bumplib import files
+
+WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 
 for path in sys.argv[1:]:
     nb = nbformat.read(path, as_version=4)
@@ -16,7 +21,12 @@ for path in sys.argv[1:]:
         if "execution" in cell.get("metadata", {}):
             del cell.metadata["execution"]
             changed = True
+        for out in cell.get("outputs", []):
+            if out.get("data", {}).pop(WIDGET_VIEW, None) is not None:
+                changed = True
     if nb.metadata.get("language_info", {}).pop("version", None) is not None:
+        changed = True
+    if nb.metadata.pop("widgets", None) is not None:
         changed = True
     if changed:                 # as nbformat.write writes it, but atomically
         text = nbformat.writes(nb)
