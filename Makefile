@@ -1,7 +1,9 @@
 # Two commands do everything on a fresh machine with Python 3.11-3.13 and make:
 #   make reproduce   execute every notebook in place, write results/claims, REPRODUCTION.md, build/
 #   make test        pytest on tests/ and pytest --nbval on notebooks/ (one pytest run)
-# Both create .venv from the pinned requirements.txt if it is absent.
+#   make lab         JupyterLab at the repository root, with the primer open
+#   make student     the student edition in build/student/ (solutions stubbed, outputs cleared)
+# All create .venv from the pinned requirements.txt if it is absent.
 # Another interpreter: make test PYTHON=python3.13 VENV=.venv-3.13
 PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV   ?= .venv
@@ -9,7 +11,8 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 NOTEBOOKS := $(sort $(wildcard notebooks/*.ipynb))
 
-.PHONY: reproduce sync test lint test-portable test-kernel test-pythons lab venv clean benchmark
+.PHONY: reproduce sync test lint test-portable test-kernel test-pythons lab venv clean benchmark \
+        student test-editions test-browser browser
 
 venv: $(STAMP)
 
@@ -61,8 +64,34 @@ benchmark: $(STAMP)
 	$(BIN)/python benchmarks/simulate.py; s=$$?; \
 	  $(BIN)/python benchmarks/read_recording.py; r=$$?; test $$s -eq 0 && test $$r -eq 0
 
+# at the repository root (README, data/, docs/ visible in the file browser), the primer open
 lab: $(STAMP)
-	$(BIN)/jupyter lab --ip=127.0.0.1 --no-browser --notebook-dir=notebooks
+	$(BIN)/jupyter lab --ip=127.0.0.1 --no-browser --ServerApp.root_dir=. \
+	  --LabApp.default_url=/lab/tree/notebooks/00_primer_quarter_car.ipynb
+
+# the student edition: cells tagged `solution` -> "# your answer here" + answer_… = ..., outputs
+# cleared (bumplib/exercises/edition.py)
+student: $(STAMP)
+	$(BIN)/python -m bumplib.exercises.edition build/student
+
+# the student edition (checkers: "not answered yet") and the try-it edition (every try-it number
+# changed; checkers: "correct") executed end to end, two notebooks at a time (tests/test_editions.py)
+test-editions: $(STAMP)
+	BUMPLIB_EDITIONS=1 $(BIN)/python -m pytest tests/test_editions.py -p no:nbval -s -q \
+	  -o addopts="-p no:cacheprovider"
+
+# Debian's Chromium and chromedriver (apt, as CI runs as root); never a test tool's own browser
+BROWSER := /usr/bin/chromium
+DRIVER  := /usr/bin/chromedriver
+browser:
+	test -x $(BROWSER) -a -x $(DRIVER) || { \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver; }
+
+# JupyterLab on 127.0.0.1 in a real browser: primer and a paper notebook run, errors, MathJax,
+# figures, a slider of the bump explorer; screenshots in build/browser/ (tests/test_browser.py)
+test-browser: $(STAMP) browser
+	BUMPLIB_BROWSER=1 $(BIN)/python -m pytest tests/test_browser.py -p no:nbval -s -q \
+	  -o addopts="-p no:cacheprovider"
 
 clean:
 	rm -rf build .pytest_cache .hypothesis

@@ -18,5 +18,7 @@ dependencies:
   - ipykernel=6.30.1
   - jupytext=1.19.8
   - ruff=0.17.7
+  - ipywidgets=8.1.9
+  - selenium=4.38.0
   - pip:
       - -e .

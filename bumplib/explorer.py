@@ -95,7 +95,7 @@ def bump_explorer(model, shape: str = "half-sine", height: float = 0.07, length:
 
     class BumpExplorer(w.VBox):
         def __repr__(self):          # the text form: what nbval compares, no widget ids
-            return f"bump explorer (start: {self.result['setting']})"
+            return f"bump explorer: {self.result['setting']}"
 
         def update(self, change=None):
             self.result = evaluate(model, shape_w.value, height_w.value, length_w.value,

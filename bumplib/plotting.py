@@ -35,9 +35,13 @@ def subplots(nrows: int = 1, ncols: int = 1, *, figsize=None, dpi: int = DPI,
     """``plt.subplots`` in the project style: :data:`STYLE` (fonts ≥ 9 pt), :data:`DPI` and a
     light :data:`GRID` on every panel (``grid=False`` for images and bar charts that draw
     their own).  Every figure of bumplib and its papers starts here; ``kwargs`` go to
-    ``plt.subplots`` unchanged."""
-    with plt.rc_context(STYLE):
-        fig, axes = plt.subplots(nrows, ncols, figsize=figsize, dpi=dpi, **kwargs)
+    ``plt.subplots`` unchanged.
+
+    The style is set globally (:func:`use_style`), not in ``plt.rc_context``: leaving an rc
+    context restores *every* rcParam, including the ``interactive`` flag that Jupyter's inline
+    backend turns on when the first figure is made, and later figures would not be shown."""
+    use_style()
+    fig, axes = plt.subplots(nrows, ncols, figsize=figsize, dpi=dpi, **kwargs)
     if grid:
         for ax in np.atleast_1d(axes).flat:
             ax.grid(**GRID)

@@ -84,8 +84,8 @@ def tau_dependent(model, profile, speed_kmh, tau):
     return moved[0]
 
 
-@exercise("06.6", "from which whole record length T (s, at least 2) on is a_w of the crossing below "
-          "0.315 m/s² ('not uncomfortable') for every longer record", level=3, kind="integer",
+@exercise("06.6", "from which whole record length T (s, at least 2) on is a_w of the crossing "
+          "below 0.315 m/s² ('not uncomfortable') for every longer record", level=3, kind="integer",
           unit="s", hint="simulate one long record (e.g. 90 s) and evaluate comfort.rms on "
                          "record.loc[:T] for T = 2, 3, 4, ... s; a_w falls as 1/√T after the bump")
 def quiet_record_length(model, profile, speed_kmh, t_max=90):
