@@ -55,8 +55,10 @@ class Baseline:
         return ", ".join(f"{k} ({_text(a)} → {_text(b)})"
                          for k, (a, b) in self.changed.items()) or "nothing"
 
-    def expect(self, holds, statement: str) -> bool:
-        """Print whether ``statement`` holds; fail only if it fails at the published values."""
+    def expect(self, holds, statement: str) -> None:
+        """Print whether ``statement`` holds; fail only if it fails at the published values.
+
+        Returns None, so that a call ending a cell shows its printed line and nothing else."""
         holds = bool(holds)
         if holds:
             print(f"✔ {statement}")
@@ -66,7 +68,6 @@ class Baseline:
         else:
             print(f"ⓘ differs from {self.what} — expected, you changed {self.describe()}: "
                   f"not any more: {statement}")
-        return holds
 
     def __repr__(self):
         return f"Baseline(changed: {self.describe()})"

@@ -226,11 +226,11 @@ def test_energies_and_long_equations_are_broken_over_lines():
 
 def test_tryit_baseline_fails_at_published_values_and_notes_after_a_change(capsys):
     same = bl.tryit.Baseline({"h": 0.07}, h=0.07)
-    assert same.expect(True, "holds")
+    assert same.expect(True, "holds") is None
     with pytest.raises(AssertionError, match="regression"):
         same.expect(False, "a published fact")
     changed = bl.tryit.Baseline({"h": 0.07, "v": 20}, h=0.1)
-    assert not changed.expect(False, "a published fact")
+    changed.expect(False, "a published fact")
     out = capsys.readouterr().out
     assert "✔ holds" in out and "you changed h (0.07 → 0.1)" in out and "v (" not in out
     with pytest.raises(KeyError, match="no published value"):
