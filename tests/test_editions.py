@@ -1,15 +1,25 @@
-"""Both teaching editions executed end to end (``make test-editions``; CI runs it once).
+"""The teaching editions executed end to end (``make test-editions``; CI runs it once).
 
-* **Student edition** (``make student``): every notebook with its solutions stubbed runs
-  without an error, and every checker says "not answered yet" — none fails, none is missing.
-* **Try-it edition**: the published notebooks with every number in every ``try-it`` cell
-  changed (×1.25, :func:`bumplib.exercises.edition.edit_try_it`) run without an error, and every
-  checker still says "correct": the solutions and the checkers both follow the change.
+One kernel per notebook runs, in this order:
 
-Executing all notebooks twice is the expensive part (one kernel per notebook and edition), so
-the executions run in two worker processes (the machine's two cores), longest first, inside
-one test.  ``make test`` skips this module (it runs the published notebooks under nbval
-already); ``make test-editions`` sets BUMPLIB_EDITIONS=1.
+1. **the student edition** (``make student``: solutions stubbed as ``answer_… = ...``, outputs
+   cleared) **with every number of every ``try-it`` cell changed** (×1.25,
+   :func:`bumplib.exercises.edition.edit_try_it`), end to end: no cell may fail, and every
+   checker must say "not answered yet" (none fails, none is missing);
+2. then, appended after the last cell, each solution of the (equally edited) teacher's edition
+   followed by its checker: every checker must now say "correct" — the solutions and the
+   checkers both follow the changed numbers.
+
+Why one run and not two (student edition as published, then the try-it edition): executing
+every notebook is the expensive part (04 alone takes about a minute), and the two runs would
+share all their non-solution cells.  This run executes every non-solution cell without the
+solutions' names (so no later cell may depend on a solution) and with changed numbers (so no
+try-it change may break one), and every solution with changed numbers; the published numbers
+of the same cells are what nbval runs in ``make test``.  Exercises sit at the end of each
+notebook, before the ledger cells only, so a solution appended after the last cell sees the
+state it sees in place.  The notebooks run in two worker processes (the machine's two cores),
+longest first, inside one test.  ``make test`` skips this module; ``make test-editions`` sets
+BUMPLIB_EDITIONS=1.
 """
 import os
 import re
@@ -28,6 +38,7 @@ pytestmark = pytest.mark.skipif(os.environ.get("BUMPLIB_EDITIONS") != "1",
 
 CHECK = re.compile(r"""bl\.exercises\.check\(\s*["']([\d.]+)["']""")
 NOTE = "ⓘ differs from"
+APPENDED = "appended-solution"
 
 
 def _execute(job):
@@ -54,21 +65,29 @@ def _execute(job):
         texts = [o.get("data", {}).get("text/plain", "") or o.get("text", "")
                  for o in cell.outputs]
         notes += sum(t.count(NOTE) for t in texts)
+        where = "solved" if APPENDED in cell.metadata.get("tags", []) else "student"
         for cid in CHECK.findall(cell.source):
-            verdicts[cid] = " ".join(texts)
+            verdicts[(where, cid)] = " ".join(texts)
     return kind, name, verdicts, notes, time.perf_counter() - start
 
 
+def _job(path):
+    nb = nbformat.read(path, as_version=4)
+    edited, _ = edition.edit_try_it(nb)
+    run = edition.student_notebook(edited)
+    code = [c for c in edited.cells if c.cell_type == "code"]
+    for i, cell in enumerate(code):
+        if "solution" in cell.metadata.get("tags", []):
+            for original in (cell, code[i + 1]):             # the solution, then its checker
+                again = nbformat.v4.new_code_cell(original.source,
+                                                  metadata={"tags": [APPENDED]})
+                run.cells.append(again)
+    return "student+try-it", path.stem, nbformat.writes(run)
+
+
 def _jobs():
-    jobs = []
-    for path in edition.notebooks():
-        nb = nbformat.read(path, as_version=4)
-        jobs.append(("student", path.stem, nbformat.writes(edition.student_notebook(nb))))
-        edited, _ = edition.edit_try_it(nb)
-        jobs.append(("try-it", path.stem, nbformat.writes(edited)))
     # longest first (the size of the stored notebook is a fair proxy for its run time)
-    size = {p.stem: p.stat().st_size for p in edition.notebooks()}
-    return sorted(jobs, key=lambda j: -size[j[1]])
+    return [_job(p) for p in sorted(edition.notebooks(), key=lambda p: -p.stat().st_size)]
 
 
 def test_student_and_try_it_editions_run_end_to_end():
@@ -84,10 +103,11 @@ def test_student_and_try_it_editions_run_end_to_end():
         if prefix in ex.MODULES:
             cat = ex.catalogue(prefix)
             wanted = set(cat.loc[cat["kind"] != "open", "id"])
-        assert set(verdicts) == wanted, f"{kind} {name}: checked {sorted(verdicts)}"
-        expect = "not answered yet" if kind == "student" else ": correct"
-        wrong = {k: v for k, v in verdicts.items() if expect not in v}
-        assert not wrong, f"{kind} edition of {name}: {wrong}"
-        print(f"{kind:8s} {name}: {seconds:.0f} s, {len(verdicts)} checkers, {notes} try-it notes")
-    print(f"both editions of {len(results) // 2} notebooks: {time.perf_counter() - start:.0f} s "
-          "wall on 2 workers")
+        for where, expect in (("student", "not answered yet"), ("solved", ": correct")):
+            seen = {cid: text for (w, cid), text in verdicts.items() if w == where}
+            assert set(seen) == wanted, f"{name} ({where}): checked {sorted(seen)}"
+            wrong = {k: v for k, v in seen.items() if expect not in v}
+            assert not wrong, f"{name}, {where} checkers with try-it numbers changed: {wrong}"
+        print(f"{name}: {seconds:.0f} s, {len(wanted)} checkers not answered, then correct; "
+              f"{notes} try-it notes")
+    print(f"{len(results)} notebooks: {time.perf_counter() - start:.0f} s wall on 2 workers")
