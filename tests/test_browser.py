@@ -56,6 +56,10 @@ def lab(tmp_path_factory):
     news.mkdir(parents=True)
     # no "would you like news?" pop-up over the cells in the screenshots
     (news / "notification.jupyterlab-settings").write_text(json.dumps({"fetchNews": "false"}))
+    tracker = settings / "@jupyterlab" / "notebook-extension"
+    tracker.mkdir(parents=True)
+    # every cell stays in the page (no windowing), so nothing is drawn only when scrolled to
+    (tracker / "tracker.jupyterlab-settings").write_text(json.dumps({"windowingMode": "none"}))
     port, token = _free_port(), secrets.token_hex(16)
     env = {**os.environ, "JUPYTERLAB_SETTINGS_DIR": str(settings),
            "JUPYTERLAB_WORKSPACES_DIR": str(tmp_path_factory.mktemp("lab-workspaces"))}
@@ -149,7 +153,7 @@ def _open_and_run(driver, url, token, name):
     return summary
 
 
-# JupyterLab draws only the cells near the viewport: visit every cell, let it render, and count
+# visit every cell (scrolled into view: images off screen may load lazily), let it render, count
 # what it shows — typeset equations (MathJax), LaTeX outputs left untypeset, drawn figures and
 # tracebacks — in the cell's own DOM node
 VISIT = PANEL + """
@@ -159,11 +163,20 @@ const pause = ms => new Promise(r => setTimeout(r, ms));
 (async () => {
   for (let i = 0; i < nb.widgets.length; i++) {
     await nb.scrollToItem(i, 'center');
-    const node = nb.widgets[i].node;
-    for (let k = 0; k < 40; k++) {                   // up to 2 s for MathJax and images
-      const pending = Array.from(node.querySelectorAll('.jp-RenderedLatex, .jp-RenderedMarkdown'))
-        .some(e => e.textContent.includes('$$') && !e.querySelector('mjx-container'))
-        || Array.from(node.querySelectorAll('.jp-RenderedImage img')).some(im => !im.complete);
+    const cell = nb.widgets[i], node = cell.node;
+    let images = 0;                                  // the figures the cell's outputs hold
+    if (cell.model.type === 'code')
+      for (let j = 0; j < cell.model.outputs.length; j++)
+        if ('image/png' in (cell.model.outputs.get(j).data || {})) images++;
+    for (let k = 0; k < 100; k++) {                  // up to 5 s for MathJax and images
+      const imgs = Array.from(node.querySelectorAll('.jp-RenderedImage img'));
+      imgs.forEach(im => { im.loading = 'eager'; });  // off-screen images load lazily
+      await Promise.all(imgs.map(im => im.decode().catch(() => null)));
+      const drawn = Array.from(node.querySelectorAll('.jp-RenderedImage img'))
+        .filter(im => im.complete && im.naturalWidth > 100).length;
+      const pending = drawn < images
+        || Array.from(node.querySelectorAll('.jp-RenderedLatex, .jp-RenderedMarkdown'))
+          .some(e => e.textContent.includes('$$') && !e.querySelector('mjx-container'));
       if (!pending) break;
       await pause(50);
     }
@@ -225,6 +238,9 @@ def test_primer_and_a_paper_notebook_run_render_and_the_explorer_responds(lab, b
                   f"return e && e.textContent !== {json.dumps(before)} && e.textContent;",
                   30, "the peak to follow the slider")
     assert float(after) > float(before), (before, after)
+    browser.execute_script("document.querySelector('.bumplib-explorer')"
+                           ".scrollIntoView({block: 'center'});")
+    time.sleep(0.5)
     browser.save_screenshot(str(OUT / "primer_explorer_after.png"))
     primer_s = time.monotonic() - started
 
