@@ -66,7 +66,7 @@ benchmark: $(STAMP)
 
 # at the repository root (README, data/, docs/ visible in the file browser), the primer open
 lab: $(STAMP)
-	$(BIN)/jupyter lab --ip=127.0.0.1 --no-browser --ServerApp.root_dir=. \
+	$(BIN)/jupyter lab --ip=127.0.0.1 --no-browser --allow-root --ServerApp.root_dir=. \
 	  --LabApp.default_url=/lab/tree/notebooks/00_primer_quarter_car.ipynb
 
 # the student edition: cells tagged `solution` -> "# your answer here" + answer_… = ..., outputs
