@@ -204,7 +204,7 @@ def humps_figure():
     axes[1].set_xlabel("x [m]")
     axes[1].set_ylabel("height [cm]")
     for ax in axes:
-        ax.legend(fontsize=8)
+        ax.legend()
     fig.tight_layout()
     return fig, axes
 
@@ -225,7 +225,7 @@ def crossing_figure(runs: dict, models, speed_kmh: float = SPEED_KMH):
         axes[1, j].set_xlabel("t [s]")
     axes[0, 0].set_ylabel("body x1 [cm]")
     axes[1, 0].set_ylabel("body ẍ1 [m/s²]")
-    axes[0, 0].legend(fontsize=7)
+    axes[0, 0].legend()
     fig.suptitle(f"one crossing of each hump at {speed_kmh:g} km/h (beyond the paper)",
                  fontsize=10)
     fig.tight_layout()

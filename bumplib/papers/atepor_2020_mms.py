@@ -465,7 +465,7 @@ def sweep_figure(curves: dict, sweeps: dict, title: str, column: str = "a",
     ax.set_xlabel("Ω [rad/s]  (σ = Ω − ωn)")
     ax.set_ylabel("wheel amplitude [mm]")
     ax.set_title(title, fontsize=10)
-    ax.legend(fontsize=7)
+    ax.legend()
     fig.tight_layout()
     return fig, ax
 
@@ -523,7 +523,7 @@ def frc_figure(frc: dict, sets, curve_demo: pd.DataFrame, jumps_demo: pd.DataFra
     for ax in axes:
         ax.axvspan(*WINDOW, color="0.9", zorder=0)
         ax.set_xlabel("Ω [rad/s]")
-        ax.legend(fontsize=7)
+        ax.legend()
     axes[0].set_ylabel("wheel amplitude a [mm]")
     fig.suptitle("cf. Figs 4-6 of the paper (which plots against the detuning σ = Ω − ωn, "
                  "ωn = 57.7 rad/s); grey: the paper's window", fontsize=10)

@@ -345,7 +345,7 @@ def fig_panels(runs: dict, columns, marks=None, ranges=None, **panels):
                 ours = tuple(scale[col] * v for v in ours)
             mark_published(ax, value, f"{source}, {LABELS[kind]}", both_signs=both,
                            color=KIND_COLOR[kind], ours=ours if both else None)
-        ax.legend(fontsize=6, loc="upper right")
+        ax.legend(loc="upper right")
     return fig, axes
 
 

@@ -458,7 +458,7 @@ def figure_grid(tidy: pd.DataFrame, column: str = "z", scale: float = 1e3,
         ax.set_ylabel(f"{column} [{unit}]")
     for ax in axes[-1]:
         ax.set_xlabel("t from front wheels at bump [s]")
-    axes.flat[0].legend(fontsize=7)
+    axes.flat[0].legend()
     if title:
         fig.suptitle(title)
     fig.tight_layout()
@@ -486,7 +486,7 @@ def comfort_map_figure(values: pd.DataFrame, title: str, unit: str,
     for i in range(values.shape[0]):
         for j in range(values.shape[1]):
             ax.text(j, i, f"{values.iat[i, j]:.2g}", ha="center", va="center", color="w",
-                    fontsize=8)
+                    fontsize=9)
     handles = []
     for i, j in enumerate(np.argmin(values.to_numpy(), axis=1)):
         box = ax.add_patch(Rectangle((j - 0.45, i - 0.45), 0.9, 0.9, fill=False, ec="red",
@@ -500,7 +500,7 @@ def comfort_map_figure(values: pd.DataFrame, title: str, unit: str,
         handles.append(band)
         labels.append(f"paper: best comfort {paper_band[0]}-{paper_band[1]} km/h (Sec. 6)")
     ax.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2,
-              fontsize=7, frameon=False)
+              fontsize=9, frameon=False)
     fig.colorbar(im, ax=ax, label=unit)
     ax.set_title(title)
     fig.tight_layout()

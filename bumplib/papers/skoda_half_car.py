@@ -315,7 +315,7 @@ def fig07_profiles(A=0.05, L_p=0.64, L=2.462, speeds_kmh=(10, 20, 30), t_end=2.0
         ax.plot(tt, 100 * bump_eq1(tt, A, L_p, V, tau=L / V), "--", label="q20 (rear)")
         ax.set_ylabel("[cm]")
         ax.set_title(f"{v} km/h", fontsize=9)
-    axes[0, 0].legend(fontsize=8)
+    axes[0, 0].legend()
     axes[-1, 0].set_xlabel("t [s]")
     fig.tight_layout()
     return fig, axes
@@ -341,7 +341,7 @@ def fig12_accelerations(runs: dict, t_window=(0.0, 2.5), extremes: dict | None =
         ax.set_ylabel("acceleration [g]")
         ax.set_title(f"{v} km/h (up positive)", fontsize=9)
         ax.set_xlim(*t_window)
-        ax.legend(fontsize=6, ncol=2)
+        ax.legend(ncol=2)
     axes[-1, 0].set_xlabel("t [s]")
     fig.tight_layout()
     return fig, axes
@@ -372,7 +372,7 @@ def fig_speed_sweep(sweep: pd.DataFrame, published: dict | None = None,
     ax2.set_ylabel("peak-to-peak force [N]")
     for ax in (ax1, ax2):
         ax.set_xlabel("speed [km/h]")
-        ax.legend(fontsize=6)
+        ax.legend()
     ax1.set_title("Sec. 5 accelerations vs model speed sweep", fontsize=9)
     ax2.set_title("Sec. 5 rear force vs model speed sweep", fontsize=9)
     fig.tight_layout()
@@ -511,7 +511,7 @@ def fig_measured_overlay(recordings: dict, sims: dict, shifts: dict, t_window=(0
                 ax.set_title(ch, fontsize=9)
             if j == 0:
                 ax.set_ylabel(f"{v} km/h\n[g]")
-    axes[0, 0].legend(fontsize=6)
+    axes[0, 0].legend()
     for ax in axes[-1]:
         ax.set_xlabel("t [s]")
     fig.tight_layout()
@@ -544,9 +544,9 @@ def fig13_14(table: pd.DataFrame, source: str = "measured"):
     ax2.set_title(f"Fig. 14 style: differences, model vs {source} recordings", fontsize=9)
     for ax in (ax1, ax2):
         ax.set_xticks(x)
-        ax.set_xticklabels(labels, rotation=90, fontsize=7)
+        ax.set_xticklabels(labels, rotation=90, fontsize=9)
         ax.grid(alpha=0.3, axis="y")
-        ax.legend(fontsize=7)
+        ax.legend()
     fig.tight_layout()
     return fig, (ax1, ax2)
 
