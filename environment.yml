@@ -10,6 +10,8 @@ dependencies:
   - sympy=1.14.0
   - pandas=2.3.3
   - matplotlib=3.10.8
+  - openpyxl=3.1.5
+  - et-xmlfile=2.0.0
   - jupyterlab=4.5.11
   - nbval=0.11.0
   - pytest=8.4.2

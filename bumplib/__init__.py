@@ -35,7 +35,7 @@ from .sweeps import sweep  # the function; the batch machinery is bumplib.sweeps
 __version__ = "0.1.0"
 
 # imported on first use: matplotlib (plotting) and the readers are not needed to simulate
-_LAZY = ("plotting", "comfort", "measured", "synthetic", "papers")
+_LAZY = ("plotting", "comfort", "measured", "recordings", "synthetic", "identify", "papers")
 
 
 def __getattr__(name):

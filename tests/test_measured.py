@@ -394,7 +394,8 @@ def test_fast_and_careful_parsers_agree(tmp_path):
     head = "t [s],ax [m/s^2],ay [m/s^2],az [m/s^2]\n"
     (tmp_path / "a.csv").write_text(head + plain)
     (tmp_path / "b.csv").write_text(head + quoted)
-    a, b = ms.read(tmp_path / "a.csv").data, ms.read(tmp_path / "b.csv").data
+    a = ms.read(tmp_path / "a.csv", check=False).data   # random numbers, not a phone
+    b = ms.read(tmp_path / "b.csv", check=False).data
     pd.testing.assert_frame_equal(a, b, check_exact=True)
     np.testing.assert_array_equal(a.to_numpy(), np.array(
         [[float(f"{a_:.9g}"), float(f"{b_:.9g}"), float(f"{c_:.9g}")] for a_, b_, c_ in vals]))
