@@ -1,6 +1,7 @@
 """Readers, frames, resampling, sync and catalogue of bumplib.measured."""
 import json
 import math
+import re
 from pathlib import Path
 
 import matplotlib
@@ -38,6 +39,13 @@ def fixture_signal(n=30):
     ("Accelerometer.csv", "sensor-logger", False, 1e-5),
     ("physics_toolbox.csv", "physics-toolbox", True, 1e-3),
     ("generic_ms_g.csv", "generic", True, 1e-4),
+    # issue 20 format fixtures (tests/fixtures/measured/make_format_fixtures.py)
+    ("sensor_logger_android.zip", "sensor-logger-export", True, 1e-5),
+    ("sensor_logger_ios.zip", "sensor-logger-export", True, 1e-5),
+    ("sensor_logger_ios_standardised.zip", "sensor-logger-export", True, 1e-5),
+    ("sensor_logger_ios_folder", "sensor-logger-export", True, 1e-5),
+    ("phyphox_export.xlsx", "phyphox-xlsx", True, 1e-8),
+    ("physics_toolbox_linear.csv", "physics-toolbox-linear", False, 1e-3),
 ])
 def test_every_format_reads_the_same_signal(name, fmt, gravity, tol):
     rec = ms.read(FIX / name)
@@ -252,10 +260,11 @@ PAPERS = {"viet_dung_2025", "comsol_full_car", "skoda_half_car", "atepor_2020", 
 
 def test_catalog_lists_every_shipped_recording():
     cat = ms.catalog()
-    assert set(cat["paper"]) == PAPERS
-    assert (cat["source"] == "synthetic").all()
-    assert cat["file"].str.contains(r"\.synthetic\.").all()
-    sk = cat.query("paper == 'skoda_half_car'")
+    assert PAPERS <= set(cat["paper"])
+    synthetic = cat["file"].str.contains(r"\.synthetic\.")
+    assert (cat["source"][synthetic] == "synthetic").all()
+    assert (cat["source"][~synthetic] == "measured").all()   # real recordings are welcome
+    sk = cat.query("paper == 'skoda_half_car' and source == 'synthetic'")
     assert len(sk) == 9 * 4
     assert set(sk["speed_kmh"]) == {10.0, 20.0, 30.0}
     assert set(sk["channel"]) == {"rear_axle_left", "rear_axle_right", "pelvis", "head"}
@@ -265,25 +274,32 @@ def test_catalog_lists_every_shipped_recording():
     assert (cat["licence"] == "CC-BY-4.0").all()
 
 
-def test_every_shipped_file_reads_and_is_labelled_synthetic():
-    cat = ms.catalog()
+def check_labelled(directory):
+    """Every recording in ``directory`` reads and is labelled by the rules: ``.synthetic.``
+    files say synthetic (generator fields), every other file says measured (protocol)."""
+    cat = ms.catalog(directory)
     for row in cat.drop_duplicates("file").itertuples():
-        ch = row.channel if ms.channels(row.path) else None
-        rec = ms.read(row.path, channel=ch)
+        path = Path(directory) / row.file
+        ch = row.channel if ms.channels(path) else None
+        rec = ms.read(path, channel=ch)
         assert rec.format == row.format
-        assert rec.is_synthetic and "synthetic" in rec.label
-        sc = json.loads(ms.sidecar_path(measured_dir() / row.file).read_text())
-        for key in ("source", "generator", "generator_version", "seed", "app", "format",
-                    "placement", "vehicle", "speed_kmh", "bump", "sample_rate_hz", "licence",
-                    "paper", "scenario"):
-            assert key in sc, (row.file, key)
-        rep = rec.timing()
-        assert 95 < rep["fs_median_hz"] < 105
+        assert ms.labelling_problems(path) == []
+        if ".synthetic." in row.file:
+            assert rec.is_synthetic and "synthetic" in rec.label
+            assert 95 < rec.timing()["fs_median_hz"] < 105
+        else:
+            assert rec.source == "measured" and "measured" in rec.label
+    return cat
+
+
+def test_every_shipped_file_reads_and_is_labelled():
+    check_labelled(measured_dir())
 
 
 def test_viet_dung_bump_passage_in_the_reported_window():
     """Viet Dung 2025 Sec. 4.1 reports the bump between about 9.5 and 11.5 s."""
-    for row in ms.catalog().query("paper == 'viet_dung_2025'").itertuples():
+    for row in ms.catalog().query("paper == 'viet_dung_2025' and source == 'synthetic'")\
+            .itertuples():
         rec = ms.read(row.path).resample(100).to_vehicle_frame().remove_gravity()
         bp = ms.detect_bump(rec)
         assert 9.5 < bp.t_start < bp.t_peak < 11.5, (row.file, bp)
@@ -295,7 +311,7 @@ def test_overlay_legend_says_synthetic():
 
     from bumplib import plotting
 
-    row = ms.catalog().query("scenario == 'trapezoid_30kmh'").iloc[0]
+    row = ms.catalog().query("scenario == 'trapezoid_30kmh' and source == 'synthetic'").iloc[0]
     rec = ms.read(row.path).resample(100).to_vehicle_frame().remove_gravity()
     sim = rec.data[["az"]].rolling(5, center=True, min_periods=1).mean()
     fig, axes = plotting.overlay_measured(rec, sim, shift=0.0)
@@ -424,3 +440,171 @@ def test_sidecar_types_get_our_messages(tmp_path, sidecar, match):
 def test_every_shipped_sidecar_has_the_right_types():
     for sc in sorted(measured_dir().glob("*.json")):
         assert isinstance(ms.load_sidecar(sc), dict)
+
+
+# ---- issue 20: real recordings are welcome ---------------------------------------------------
+NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
+
+
+def selection_cells(md_path):
+    """The code of the cells tagged ``select-recordings`` in a notebook's MyST twin."""
+    text = md_path.read_text(encoding="utf-8")
+    cells = re.findall(r"```\{code-cell\} ipython3\n:tags: \[([^\]]*)\]\n\n(.*?)\n```", text,
+                       flags=re.S)
+    return [code for tags, code in cells if "select-recordings" in tags]
+
+
+def add_measured_copy(directory, synthetic_file):
+    """A copy of a shipped recording labelled measured, with every protocol field."""
+    src = Path(directory) / synthetic_file
+    stem = "student_" + src.name.split(".")[0]
+    ext = src.name.split(".")[-1]
+    dst = Path(directory) / f"{stem}.{ext}"
+    dst.write_bytes(src.read_bytes())
+    meta = json.loads(ms.sidecar_path(src).read_text())
+    meta = {k: v for k, v in meta.items() if k not in ("generator", "generator_version", "seed",
+                                                       "simulation")}
+    meta.update(source="measured", file=dst.name, device="phone model",
+                speed_method="GPS", recorded_by="a student", vehicle={"name": "make model"})
+    (Path(directory) / f"{stem}.json").write_text(json.dumps(meta))
+    return dst.name
+
+
+def test_adding_measured_recordings_breaks_nothing(tmp_path, monkeypatch):
+    """Copy data/measured, add one measured-labelled file per paper: the catalogue, the
+    labelling rules and every notebook's recording-selection cells still work, and each
+    selection puts the measured file first."""
+    import shutil
+
+    import bumplib as bl
+    from bumplib import registry
+    from bumplib.recordings import catalogue
+
+    d = tmp_path / "measured"
+    shutil.copytree(measured_dir(), d)
+    added = {}
+    for row in ms.catalog(d).query("source == 'synthetic'").drop_duplicates("paper")\
+            .itertuples():
+        added[row.paper] = add_measured_copy(d, row.file)
+    assert set(added) == PAPERS
+    monkeypatch.setattr(catalogue, "measured_dir", lambda: d)
+    cat = check_labelled(d)
+    assert set(cat.query("source == 'measured'")["file"]) == set(added.values())
+    by_notebook = {p.notebook: p.id for p in registry.PAPERS.values()}
+    ran = 0
+    for md in sorted(NOTEBOOKS.glob("0[1-5]_*.md")):
+        paper = by_notebook[md.with_suffix(".ipynb").name]
+        cells = selection_cells(md)
+        assert cells, f"{md.name} has no cell tagged select-recordings"
+        ns = {"bl": bl, "pd": pd, "np": np, "PAPER": paper}
+        for code in cells:
+            exec(compile(code, f"{md.name}:select-recordings", "exec"), ns)
+            ran += 1
+        sel = ns["SELECTED"]
+        assert added[paper] in set(sel["file"]), (md.name, sel["file"])
+        groups = sel.groupby(level=0) if sel.index.nlevels > 1 else [(None, sel)]
+        for _, g in groups:                               # measured first in each scenario
+            order = g["source"].map(ms.SOURCE_ORDER).to_numpy()
+            assert (np.diff(order) >= 0).all(), (md.name, g["file"])
+    assert ran >= 5
+
+
+def test_labelling_rules_name_what_is_wrong(tmp_path):
+    (tmp_path / "run.csv").write_bytes((FIX / "phyphox_acceleration_with_g.csv").read_bytes())
+    assert ms.labelling_problems(tmp_path / "run.csv") == ["run.csv: no sidecar run.json"]
+    (tmp_path / "run.json").write_text('{"source": "synthetic"}')
+    probs = ms.labelling_problems(tmp_path / "run.csv")
+    assert "without .synthetic. in its name must say 'measured'" in probs[0]
+    assert any("lacks 'speed_method'" in p for p in probs)
+
+
+def test_recordings_for_filters_by_scenario_and_sorts_measured_first():
+    sel = ms.recordings_for("viet_dung_2025", bump="trapezoid", speed_kmh=30.0)
+    assert list(sel["file"]) == ["viet_dung_2025_trapezoid_30kmh.synthetic.csv"]
+    assert ms.recordings_for("viet_dung_2025", speed_kmh=50.0).empty
+    assert len(ms.recordings_for("skoda_half_car", speed_kmh=20.0, channel="head")) == 3
+
+
+# ---- issue 20: the apps' own exports -------------------------------------------------------
+def test_sensor_logger_platform_sign_and_gps_speed():
+    """iOS without "Standardise Units & Frames" is −Android on every axis (COORDINATES.md):
+    after reading, the three exports agree sample by sample, and so does braking's sign."""
+    recs = {f: ms.read(FIX / f) for f in ("sensor_logger_android.zip", "sensor_logger_ios.zip",
+                                          "sensor_logger_ios_standardised.zip",
+                                          "sensor_logger_ios_folder")}
+    ref = recs["sensor_logger_android.zip"].data[["ax", "ay", "az", "gx", "gy", "gz"]]
+    for f, rec in recs.items():
+        np.testing.assert_allclose(rec.data[ref.columns].to_numpy(), ref.to_numpy(), atol=2e-6)
+        assert rec.data["gz"].iloc[0] == pytest.approx(9.81, abs=1e-6), f
+    assert "multiplied by -1" in recs["sensor_logger_ios.zip"].meta["axis_convention"]
+    assert recs["sensor_logger_ios.zip"].meta["files_used"] == "Accelerometer.csv + Gravity.csv"
+    assert recs["sensor_logger_android.zip"].meta["files_used"] == "TotalAcceleration.csv"
+    assert recs["sensor_logger_android.zip"].meta["platform"] == "Android"
+    sp = recs["sensor_logger_ios.zip"].data["speed"]          # -1 in Location.csv = invalid
+    assert sp.isna().sum() == 19 and sp.iloc[15] == pytest.approx(8.45, abs=1e-3)
+
+
+def test_sensor_logger_accelerometer_alone_asks_for_gravity_in_its_own_terms(tmp_path):
+    files = {n: (FIX / "sensor_logger_ios_folder" / n).read_bytes()
+             for n in ("Metadata.csv", "Accelerometer.csv")}
+    (tmp_path / "rec").mkdir()
+    for n, b in files.items():
+        (tmp_path / "rec" / n).write_bytes(b)
+    rec = ms.read(tmp_path / "rec")
+    assert not rec.gravity_included
+    with pytest.raises(ValueError, match=r"Sensor Logger.*'Gravity'") as e:
+        rec.to_vehicle_frame()
+    assert "phyphox" not in str(e.value)
+
+
+def test_phyphox_xlsx_metadata_and_missing_cell():
+    rec = ms.read(FIX / "phyphox_export.xlsx")
+    assert rec.meta["device"]["deviceModel"] == "Pixel 7" and rec.meta["set"] == "Raw Data"
+    assert [e["event"] for e in rec.meta["time_events"]] == ["START", "PAUSE"]
+    assert rec.data["ax"].isna().sum() == 1
+
+
+def test_phyphox_linear_acceleration_hint_names_phyphox():
+    rec = ms.read(FIX / "phyphox_linear_acceleration_decimal_comma.csv")
+    with pytest.raises(ValueError, match="Acceleration with g"):
+        rec.gravity()
+
+
+@pytest.mark.parametrize("how, n", [("drop", 30), ("mean", 30)])
+def test_on_duplicate(tmp_path, how, n):
+    lines = (FIX / "generic_ms_g.csv").read_text().splitlines()
+    lines.insert(5, lines[4].replace(lines[4].split(",")[1], "0.5", 1))   # same time again
+    p = tmp_path / "dup.csv"
+    p.write_text("\n".join(lines) + "\n")
+    with pytest.raises(ms.FormatError, match=r'duplicate time .*on_duplicate="drop"'):
+        ms.read(p)
+    rec = ms.read(p, on_duplicate=how)
+    assert len(rec.data) == n and rec.meta["duplicates_removed"] == 1
+    first = ms.read(FIX / "generic_ms_g.csv").data["ax"].iloc[3]
+    got = rec.data["ax"].iloc[3]
+    assert got == pytest.approx(first if how == "drop" else (first + 0.5 * G0) / 2, abs=1e-4)
+    with pytest.raises(ValueError, match="on_duplicate='keep'"):
+        ms.read(p, on_duplicate="keep")
+
+
+@pytest.mark.parametrize("head, scale_t, scale_a, match", [
+    ("t [s],ax [m/s^2],ay [m/s^2],az [m/s^2]", 1.0, 1 / G0, r"look like g written as m/s²"),
+    ("t [s],ax [g],ay [g],az [g]", 1.0, 1.0, r"look like m/s² written as g"),
+    ("t [ms],ax [m/s^2],ay [m/s^2],az [m/s^2]", 1.0, 1.0, r"1000 x too small.*s <-> ms"),
+    ("t [s],ax [m/s^2],ay [m/s^2],az [m/s^2]", 1000.0, 1.0, r"1000 x too large"),
+])
+def test_wrong_units_are_caught_at_read_time(tmp_path, head, scale_t, scale_a, match):
+    t, a = fixture_signal()
+    rows = [head] + [f"{tk * scale_t:.6f},{x * scale_a:.6f},{y * scale_a:.6f},{z * scale_a:.6f}"
+                     for tk, (x, y, z) in zip(t, a)]
+    p = tmp_path / "rec.csv"
+    p.write_text("\n".join(rows) + "\n")
+    with pytest.raises(ms.FormatError, match=match):
+        ms.read(p)
+    assert len(ms.read(p, check=False).data) == 30
+
+
+def test_a_short_record_is_refused_by_the_step_that_needs_more():
+    rec = ms.read(FIX / "phyphox_acceleration_with_g.csv")
+    with pytest.raises(ValueError, match=r"lasts 0.29 s, but finding the bump"):
+        ms.detect_bump(rec)

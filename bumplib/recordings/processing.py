@@ -113,6 +113,8 @@ def detect_bump(rec, channel: str = "az", window: float = 0.2, threshold: float 
     Accepts a :class:`Recording`, a DataFrame or a Series indexed by time.
     """
     s = _series(rec, channel)
+    require_duration(s, 3.0, "finding the bump (a 2 s running median of the road level, "
+                     "then bursts above it)")
     t = s.index.to_numpy(float)
     y = s.to_numpy(float)
     dtm = float(np.median(np.diff(t)))
