@@ -116,3 +116,30 @@ def test_scenarios_cover_the_issue():
     assert {s.bump["shape"] for s in vd} == {"trapezoid", "half-sine"}
     assert all(s.speed_kmh == 30 and s.duration == 20 for s in vd)
     assert {s.fmt for s in scs} == set(syn.EXT)
+
+
+def test_mount_compliance_passes_static_and_resonates():
+    """A phone on foam (a base-excited mount): gravity passes unchanged, motion near the mount
+    frequency is amplified about 1/(2ζ), far above it is attenuated."""
+    dt = 1e-3
+    t = np.arange(0, 4, dt)
+    for f_in, lo, hi in ((20.0, 2.0, 3.0), (100.0, 0.0, 0.3)):
+        x = np.column_stack([np.full(t.size, syn.G0), np.sin(2 * np.pi * f_in * t)])
+        y = syn.sensor.mount_filter(x, dt, 20.0, 0.2)
+        assert np.abs(y[:, 0] - syn.G0).max() < 1e-9
+        assert lo < np.abs(y[t > 2, 1]).max() < hi
+
+
+def test_every_sidecar_states_the_published_comparison():
+    for p in sorted(measured_dir().glob("*.json")):
+        meta = json.loads(p.read_text())
+        if meta.get("source") != "synthetic":
+            continue
+        pc = meta["published_comparison"]
+        if meta["paper"] in ("viet_dung_2025", "skoda_half_car"):
+            for v in pc.values():
+                assert {"ours", "published_range", "inside", "source"} <= set(v)
+                assert v["inside"] == (v["published_range"][0] <= v["ours"]
+                                       <= v["published_range"][1])
+        else:
+            assert pc["published"].startswith("none")

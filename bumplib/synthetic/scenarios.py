@@ -5,6 +5,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..constants import STANDARD_GRAVITY as G0
 from .drive import Drive, make_drive
 from .sensor import (
     MEMS,
@@ -13,6 +14,7 @@ from .sensor import (
     measure,
     mount_matrix,
     sample_times,
+    sensor_chain,
     specific_force,
 )
 from .vehicle import DT, LIGHT, SETTLE, SMALL, SUV, Batch, Occupant, Vehicle, integrate
@@ -43,11 +45,21 @@ class Scenario:
 SEAT_REAR_LEFT = dict(x=-0.55, y=0.38)
 SEAT_REAR_RIGHT = dict(x=-0.55, y=-0.38)
 
+# Mount compliance of a phone (natural frequency, damping ratio), estimates, not measured:
+# lying on seat foam: k ≈ E A / t = 30 kPa x 0.01 m² / 0.1 m ≈ 3 kN/m under 0.2 kg -> ~20 Hz,
+# foam damping ζ ≈ 0.2; a clamp-arm dashboard holder: ~15 Hz, lightly damped (ζ ≈ 0.1, they
+# rattle); a rubber mat in a tray: stiffer, ~30 Hz, ζ ≈ 0.15.  Axle, seat-pad and head-band
+# accelerometers are rigid.
+FOAM = dict(mount_hz=20.0, mount_zeta=0.2)
+HOLDER = dict(mount_hz=15.0, mount_zeta=0.1)
+RUBBER_MAT = dict(mount_hz=30.0, mount_zeta=0.15)
+
 
 def _phone_rear_seat():
     return Sensor("phone", "body", x=-0.55, y=-0.35, h=-0.05, yaw_deg=18.0, pitch_deg=-9.0,
                   roll_deg=2.0, description="phone lying screen up on the rear seat cushion "
-                  "(right), top pointing forward and 18° to the left; cushion slopes 9° back")
+                  "(right), top pointing forward and 18° to the left; cushion slopes 9° back",
+                  **FOAM)
 
 
 def _bump(shape, height, length, **kw):
@@ -96,7 +108,8 @@ def scenarios() -> list[Scenario]:
                  "sensor-logger", SMALL, 36.0, _bump("rectangle", 0.05, 0.50), "left", 12.0,
                  5.0, (Sensor("phone", "body", x=0.10, y=0.37, h=-0.05, yaw_deg=-8.0,
                               pitch_deg=-12.0, roll_deg=1.0,
-                              description="phone screen up on the front-left seat cushion"),),
+                              description="phone screen up on the front-left seat cushion",
+                              **FOAM),),
                  seed=2001_36,
                  notes="COMSOL full-car paper (seed 001): rectangular bump under the left "
                        "wheels only at 36 km/h; 5 cm x 0.50 m assumed (bump size not in the "
@@ -106,14 +119,15 @@ def scenarios() -> list[Scenario]:
                  12.0, 5.0, (Sensor("phone", "body", x=0.95, y=0.0, h=0.25, yaw_deg=4.0,
                                     pitch_deg=-72.0, roll_deg=-3.0,
                                     description="phone upright (portrait) in a dashboard "
-                                                "holder, screen facing the driver"),),
+                                                "holder, screen facing the driver",
+                                    **HOLDER),),
                  seed=2020_20,
                  notes="Atepor 2020 Tab. 2 circular hump, H = 0.1 m, L = 2 m, at 20 km/h"),
         Scenario("singh_2023_bump_50kmh", "singh_2023", "bump_0p10m_50kmh", "sensorlog", LIGHT,
                  50.0, _bump("1-cos", 0.10, 1.5), "both", 12.0, 5.0,
                  (Sensor("phone", "body", x=0.35, y=0.0, h=-0.15, yaw_deg=90.0, pitch_deg=-20.0,
                          description="iPhone in the centre-console tray, top pointing left, "
-                                     "its top end raised 20°"),),
+                                     "its top end raised 20°", **RUBBER_MAT),),
                  seed=2023_50,
                  notes="Singh 2023: 0.10 m bump at 50 km/h; 1-cos shape 1.5 m long assumed "
                        "(the paper's bump length is not given in the extracted text)"),
@@ -159,20 +173,30 @@ def simulate_all(scs=None):
         # an independent bias/noise stream per channel
         mems = MEMS()
         ts = sample_times(sc.fs, sc.duration, mems, np.random.default_rng([sc.seed, 7]))
-        res = {}
+        res, peaks = {}, {}
         for j, sensor in enumerate(sc.sensors):
             R, f = chans[sensor.name]
             # axle accelerometers are not phones: a ±16 g part (same noise), as used on axles
             m_j = replace(mems, range_g=16.0) if sensor.kind == "wheel" else mems
-            a = measure(f, t, ts, m_j, R, sc.fs, np.random.default_rng([sc.seed, 11, j]))
+            mount = (sensor.mount_hz, sensor.mount_zeta) if sensor.mount_hz else None
+            a = measure(f, t, ts, m_j, R, sc.fs, np.random.default_rng([sc.seed, 11, j]),
+                        mount=mount)
             res[sensor.name] = (ts, a)
+            # what the sensor feels vertically, noise-free (vehicle frame, static part
+            # removed): compared with the published ranges in the sidecar
+            fz = sensor_chain(f, DT, m_j, mount)[:, 2]
+            fz = fz - np.median(fz)
+            peaks[sensor.name] = {"peak_abs_m_s2": float(np.abs(fz).max()),
+                                  "max_m_s2": float(fz.max()), "min_m_s2": float(fz.min()),
+                                  "peak_to_peak_g": float((fz.max() - fz.min()) / G0)}
         lift = bool((FT[b, sl] <= -batch.F0[b] + 1e-9).any())
         comp = X[b, sl, 3:7] - (X[b, sl, 0:1] - batch.X[b] * X[b, sl, 1:2]
                                 + batch.Y[b] * X[b, sl, 2:3])
         stops = bool((comp > batch.cl_j[b, 0]).any())
         info = dict(d.info, engine_rpm=round(rpm, 1), tyre_lift_off=lift,
                     bump_stop_contact=stops)
-        out.append({"scenario": sc, "channels": res, "speed": (t - t[0], dsl.v[::2][: t.size]),
+        out.append({"scenario": sc, "channels": res, "peaks": peaks,
+                    "speed": (t - t[0], dsl.v[::2][: t.size]),
                     "info": info})
     return out
 

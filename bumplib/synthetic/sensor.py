@@ -23,6 +23,11 @@ class Sensor:
     ``yaw`` about z (positive turns x to the left), ``pitch`` about the new y (positive dips
     x down; a cushion sloping back is negative; a phone standing upright is about −90),
     ``roll`` about the new x (positive lifts the left side).
+
+    ``mount_hz``, ``mount_zeta``: the compliance between the sensor and the point it is
+    attached to (a phone lying on seat foam, clipped in a dashboard holder, on a rubber mat),
+    a single-degree-of-freedom mount of that natural frequency and damping ratio; ``None``:
+    rigid (an accelerometer glued or screwed on).
     """
 
     name: str
@@ -35,6 +40,8 @@ class Sensor:
     pitch_deg: float = 0.0
     roll_deg: float = 0.0
     description: str = ""
+    mount_hz: float | None = None
+    mount_zeta: float = 0.2
 
 
 
@@ -127,7 +134,8 @@ class MEMS:
     scale_error: float = 0.01          # per-axis relative scale error, uniform ±
     range_g: float = 8.0
     bits: int = 16
-    lpf_hz: float = 40.0               # digital low-pass (2nd order Butterworth)
+    lpf_hz: float = 40.0               # anti-alias low-pass, 2nd order Butterworth: the
+    #                                    BMI160's "normal" filter, 3 dB at 0.405 x ODR
     jitter_s: float = 0.0007           # timestamp jitter std
     rate_error: float = 0.004          # relative clock-rate error, uniform ±
     p_drop: float = 0.002              # probability a sample is lost
@@ -148,18 +156,38 @@ def sample_times(fs, duration, mems: MEMS, rng):
     return ts[np.concatenate([[True], np.diff(ts) > 1e-4])]
 
 
-def measure(f, t, ts, mems: MEMS, R, fs, rng):
-    """Sensor readings at times ``ts``: rotate into the sensor frame, digital low-pass, scale
-    error, bias, white noise (density × sqrt(fs/2)), quantisation and range clipping.
+def mount_filter(x, dt: float, f_n: float, zeta: float) -> np.ndarray:
+    """Absolute-acceleration transmissibility of a mount (base-excited single degree of
+    freedom), H(s) = (2ζω s + ω²) / (s² + 2ζω s + ω²), applied to the columns of ``x``
+    (their change from the first sample) on a uniform grid of step ``dt`` (bilinear
+    transform; the grid is fine, 500 Hz, so its frequency warping is negligible)."""
+    w = 2 * math.pi * f_n
+    z, p, k = signal.bilinear_zpk([-w / (2 * zeta)], np.roots([1, 2 * zeta * w, w * w]),
+                                  2 * zeta * w, fs=1 / dt)
+    sos = signal.zpk2sos(z, p, k)
+    return signal.sosfilt(sos, x - x[0], axis=0) + x[0]
+
+
+def sensor_chain(f, dt: float, mems: MEMS, mount: tuple | None = None) -> np.ndarray:
+    """The noise-free part of what a sensor reads: the specific force ``f`` (N, 3) on a
+    uniform grid of step ``dt`` through the mount's compliance (``mount`` = (natural
+    frequency Hz, damping ratio), None: rigid) and the accelerometer's anti-alias filter."""
+    if mount is not None:
+        f = mount_filter(f, dt, *mount)
+    sos = signal.butter(2, mems.lpf_hz, fs=1 / dt, output="sos")
+    return signal.sosfilt(sos, f - f[0], axis=0) + f[0]
+
+
+def measure(f, t, ts, mems: MEMS, R, fs, rng, mount: tuple | None = None):
+    """Sensor readings at times ``ts``: rotate into the sensor frame, the mount's compliance
+    (``mount`` = (natural frequency Hz, damping ratio), None: rigid), the accelerometer's
+    anti-alias low-pass, scale error, bias, white noise (density × sqrt(fs/2)),
+    quantisation and range clipping.
 
     f (N, 3) specific force in the vehicle frame on the uniform grid t (s).  Returns
     a (n, 3) in m/s² in the sensor frame.
     """
-
-    fsn = f @ R.T
-    dt = t[1] - t[0]
-    sos = signal.butter(2, mems.lpf_hz, fs=1 / dt, output="sos")
-    fsn = signal.sosfilt(sos, fsn - fsn[0], axis=0) + fsn[0]
+    fsn = sensor_chain(f @ R.T, t[1] - t[0], mems, mount)
     a = np.column_stack([np.interp(ts, t - t[0], fsn[:, j]) for j in range(3)])
     bias = mems.bias_mg * 1e-3 * G0 * rng.uniform(-1, 1, 3)
     scale = 1 + mems.scale_error * rng.uniform(-1, 1, 3)
@@ -170,6 +198,5 @@ def measure(f, t, ts, mems: MEMS, R, fs, rng):
     return np.clip(a * mems.lsb, -top, top)
 
 
-
-__all__ = ["MEMS", "PHONE_FROM_SENSOR", "Sensor", "forward_axis", "measure", "mount_matrix",
-           "sample_times", "specific_force"]
+__all__ = ["MEMS", "PHONE_FROM_SENSOR", "Sensor", "forward_axis", "measure", "mount_filter",
+           "mount_matrix", "sample_times", "sensor_chain", "specific_force"]

@@ -1,0 +1,59 @@
+"""What the papers published about measured accelerations, and how a synthetic run compares.
+
+Only two papers measured: Viet Dung 2025 Sec. 4.1 (phone on the rear seat of a RAV4, 30 km/h
+over a 0.15 m trapezoid: "the largest amplitudes exceeding 7 m/s²") and the Skoda paper
+(seed 002) Sec. 5 (rear axle, pelvis and head at 10, 20, 30 km/h; the text quotes the
+simulated peak-to-peak values, and Fig. 14 says measured and simulated differ by at most
+22 %, so the measured values lie within ±22 % of the quoted ones).  The ranges below follow
+from those sentences; the sidecar of every synthetic recording states its own values next to
+them and whether they fall inside.  Nothing here tunes the generator.
+"""
+from __future__ import annotations
+
+from .. import published
+
+#: Viet Dung 2025 Sec. 4.1: "> 7 m/s²"; "same order" read as at most 3 x that (21 m/s²)
+VIET_DUNG_RANGE_M_S2 = (7.0, 21.0)
+VIET_DUNG_SOURCE = ("Viet Dung 2025 Sec. 4.1 (Figs 30-31): vertical acceleration at the phone, "
+                    "'largest amplitudes exceeding 7 m/s²'; range read as 7-21 m/s² (> 7, same "
+                    "order)")
+#: Skoda Fig. 14: measured within ±22 % of the simulated values quoted in Sec. 5
+SKODA_TOLERANCE = 0.22
+SKODA_POINT = {"rear_axle_left": "a_rear_pp", "rear_axle_right": "a_rear_pp",
+               "pelvis": "a_pelvis_pp", "head": "a_head_pp"}
+
+
+def published_comparison(paper: str, speed_kmh: float, peaks: dict) -> dict:
+    """The sidecar's ``published_comparison``: per sensor, our value, the published range
+    and its source, and ``inside`` (true/false); ``{"published": "none"}`` for a paper that
+    published no measured acceleration."""
+    if paper == "viet_dung_2025":
+        lo, hi = VIET_DUNG_RANGE_M_S2
+        p = peaks["phone"]["peak_abs_m_s2"]
+        return {"phone": {"quantity": "peak |vertical acceleration| (m/s²)", "ours": p,
+                          "published_range": [lo, hi], "inside": bool(lo <= p <= hi),
+                          "source": VIET_DUNG_SOURCE}}
+    if paper == "skoda_half_car":
+        tab = published.read("skoda_half_car", "sec5_peaks")
+        out = {}
+        for name, qty in SKODA_POINT.items():
+            if name not in peaks:
+                continue
+            row = tab[(tab["group"] == "pp") & (tab["quantity"] == qty)
+                      & (tab["speed_kmh"] == round(speed_kmh))]
+            if row.empty:
+                continue
+            v = float(row["value"].iloc[0])
+            lo, hi = v * (1 - SKODA_TOLERANCE), v * (1 + SKODA_TOLERANCE)
+            ours = peaks[name]["peak_to_peak_g"]
+            out[name] = {"quantity": "peak-to-peak vertical acceleration (g)", "ours": ours,
+                         "published_range": [lo, hi], "inside": bool(lo <= ours <= hi),
+                         "source": f"Skoda paper Sec. 5 ({qty} = {v:g} g at "
+                                   f"{round(speed_kmh)} km/h, simulated) with Fig. 14's "
+                                   "±22 % between measured and simulated"}
+        return out
+    return {"published": "none: the paper reports no measured acceleration"}
+
+
+__all__ = ["SKODA_POINT", "SKODA_TOLERANCE", "VIET_DUNG_RANGE_M_S2", "VIET_DUNG_SOURCE",
+           "published_comparison"]
