@@ -35,7 +35,8 @@ from .sweeps import sweep  # the function; the batch machinery is bumplib.sweeps
 __version__ = "0.1.0"
 
 # imported on first use: matplotlib (plotting) and the readers are not needed to simulate
-_LAZY = ("plotting", "comfort", "measured", "recordings", "synthetic", "identify", "papers")
+_LAZY = ("plotting", "comfort", "measured", "recordings", "synthetic", "identify", "crossing",
+         "papers")
 
 
 def __getattr__(name):

@@ -1,0 +1,219 @@
+"""Your own recording of one bump crossing, end to end (the steps of notebook 07).
+
+:func:`analyse` runs them all; each step is also a function of its own, and each returns
+what it found together with a plain-words ``note`` of what it found and assumed:
+
+1. :func:`load` — read any supported export (:func:`bumplib.recordings.read`);
+2. :func:`vehicle_frame` — rotate into ISO 8855 (x forward, y left, z up), remove gravity,
+   resample to a uniform grid;
+3. :func:`find_crossing` — the bump passage(s) (:func:`bumplib.recordings.detect_bump`);
+4. :func:`identify_car` — speed (GPS where the file has it, else from the delay between the
+   axle impacts and the wheelbase) and the equivalent quarter car
+   (:func:`bumplib.identify.identify`);
+5. :func:`simulate_match` — the textbook quarter car (``bumplib.models.quarter_car``) with
+   the identified ride frequency and damping, simulated by :func:`bumplib.simulate` over
+   the bump the user describes, combined for both axles and aligned with the recording;
+6. :func:`comfort_table` — ISO 2631-1 numbers of the recording and of the model side by side
+   (:func:`bumplib.comfort.summary`).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+
+from . import comfort, identify, recordings
+
+#: the sampling rate the record is resampled to (Hz)
+FS = 100.0
+
+
+@dataclass
+class Step:
+    """What a step found (``value``) and the sentence that says so (``note``)."""
+
+    value: object
+    note: str
+
+    def __repr__(self):
+        return self.note
+
+
+def load(path, **read_options) -> Step:
+    rec = recordings.read(path, **read_options)
+    rep = rec.timing()
+    bits = [f"read {rec.meta.get('file', path)} as {rec.format!r} "
+            f"({recordings.FORMATS[rec.format].split(':')[0]})",
+            f"{rep['n_samples']} samples over {rep['duration_s']:.1f} s at about "
+            f"{rep['fs_median_hz']:.0f} Hz",
+            "gravity included" if rec.gravity_included else "gravity removed by the app",
+            f"source: {rec.source}" + (" (a SYNTHETIC recording, not a measurement)"
+                                        if rec.is_synthetic else "")]
+    for key, what in (("axis_convention", "axes"), ("files_used", "files used"),
+                      ("duplicates_removed", "duplicate samples removed")):
+        if key in rec.meta:
+            bits.append(f"{what}: {rec.meta[key]}")
+    if "speed" in rec.data.columns and rec.data["speed"].notna().any():
+        bits.append("the file has a GPS speed column")
+    return Step(rec, "; ".join(bits))
+
+
+def vehicle_frame(rec, forward=None, up=None, fs: float = FS) -> Step:
+    """Vehicle frame (ISO 8855), gravity removed, resampled to ``fs``."""
+    veh = rec.to_vehicle_frame(forward=forward, up=up)
+    g = rec.gravity() if rec.gravity_included or {"gx", "gy", "gz"} <= set(rec.data) \
+        else np.asarray(up, float)
+    R = np.array(veh.meta["rotation"])
+    tilt = math.degrees(math.acos(min(1.0, abs(R[2] @ np.array([0.0, 0.0, 1.0])))))
+    out = veh.remove_gravity().resample(fs)
+    rep = out.meta["resampled_from"]
+    how = veh.meta.get("frame_method", "")
+    fwd = forward if forward is not None else rec.meta.get("forward_axis", "from the data")
+    note = (f"gravity {np.linalg.norm(g):.2f} m/s² found; the phone's z axis was tilted "
+            f"{tilt:.0f}° from vertical; x (forward) from the {how} with the phone axis "
+            f"{fwd!r} pointing forward; gravity removed; resampled to {fs:g} Hz (timestamp "
+            f"jitter {1e3 * rep['jitter_s']:.2g} ms, {rep['n_gaps']} gaps, longest interval "
+            f"{1e3 * rep['longest_gap_s']:.0f} ms)")
+    return Step(out, note)
+
+
+def find_crossing(rec) -> Step:
+    recordings.require_duration(rec, 4.0, "finding the crossing")
+    bp = recordings.detect_bump(rec)
+    return Step(bp, f"strongest vertical burst from t = {bp.t_start:.2f} s to {bp.t_end:.2f} s"
+                    f" (peak {bp.peak:.3g} m/s² at {bp.t_peak:.2f} s): taken as the crossing, "
+                    "front and rear axle together")
+
+
+def identify_car(rec, bump: dict, wheelbase: float | None = None,
+                 speed: float | None = None, t_bump: float | None = None, **options) -> Step:
+    ident = identify.identify(rec, bump, wheelbase=wheelbase, speed=speed, t_bump=t_bump,
+                              **options)
+    how = {"GPS": "the GPS speed in the file",
+           "given": "the speed you gave",
+           "front-rear delay and the given wheelbase": (
+               f"the delay between the front- and rear-axle impacts ({ident.delay_s:.3f} s) "
+               f"and the wheelbase you gave ({ident.wheelbase_m:g} m)")}[ident.speed_source]
+    note = (f"speed {ident.speed_kmh:.1f} km/h from {how}; " + ident.describe()
+            + "; assumed: " + "; ".join(ident.assumptions))
+    return Step(ident, note)
+
+
+def quarter_car_params(ident, sprung_mass: float = 400.0):
+    """Parameters of the textbook quarter car with the identified ride frequency and damping
+    (a corner of ``sprung_mass`` kg; wheel per :data:`bumplib.identify.MASS_RATIO`,
+    :data:`bumplib.identify.TYRE_RATIO`)."""
+    from .params import load_params
+
+    f_ride, zeta = _ride_from_mode(ident.f_body_hz, ident.zeta)
+    k_r = sprung_mass * (2 * math.pi * f_ride) ** 2
+    k_t = identify.TYRE_RATIO * k_r
+    k_s = k_r * k_t / (k_t - k_r)
+    c_s = 2 * zeta * math.sqrt(k_r * sprung_mass)
+    return load_params("quarter_car").replace(m_s=sprung_mass, m_u=identify.MASS_RATIO
+                                              * sprung_mass, k_s=k_s, k_t=k_t, c_s=c_s)
+
+
+def _ride_from_mode(f_mode: float, zeta_mode: float):
+    """The (ride frequency, damping ratio) whose quarter car has this body mode (inverts
+    :func:`bumplib.identify.body_mode` by a few Newton steps)."""
+    x = np.array([f_mode, zeta_mode])
+    for _ in range(20):
+        fm, zm = identify.body_mode(*x)
+        r = np.array([fm - f_mode, zm - zeta_mode])
+        if np.abs(r).max() < 1e-10:
+            break
+        h = 1e-6
+        J = np.column_stack([(np.array(identify.body_mode(x[0] + h, x[1])) - (fm, zm)) / h,
+                             (np.array(identify.body_mode(x[0], x[1] + h)) - (fm, zm)) / h])
+        x = x - np.linalg.solve(J, r)
+    return float(x[0]), float(x[1])
+
+
+def simulate_match(rec, ident, bump: dict, t_end: float | None = None) -> Step:
+    """The textbook quarter car with the identified ride, simulated by ``bl.simulate`` over
+    the described bump, front axle plus rear axle (the fitted amplitudes, the fitted delay),
+    aligned with the recording (:func:`bumplib.recordings.align`)."""
+    import warnings
+
+    import bumplib as bl
+
+    from . import models, roads
+
+    WheelLiftWarning = bl.WheelLiftWarning
+    model = models.quarter_car.build(quarter_car_params(ident))
+    prof = identify.bump_profile(bump["shape"], bump["height_m"], bump["length_m"], x0=1.0,
+                                 ramp=bump.get("ramp_m"))
+    lead = 1.0 / ident.speed_m_s                   # the tyre reaches the bump at t = lead
+    t_end = t_end or round(lead + ident.delay_s + 5.0, 1)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", WheelLiftWarning)
+        road = roads.wheel_inputs(model, profile=prof, speed=ident.speed_m_s, t_end=t_end,
+                                  patch_length=0.15)
+        sim = bl.simulate(model, road, t_end, dt=1e-3, outputs=["z_s_ddot"])
+    a = sim["z_s_ddot"].to_numpy()
+    t = sim.index.to_numpy()
+    both = ident.amp_front * a + ident.amp_rear * np.interp(t - ident.delay_s, t, a, left=0.0)
+    model_df = pd.DataFrame({"az": both}, index=pd.Index(t, name="t"))
+    shift = recordings.align(model_df, rec, channel="az", max_shift=float(rec.data.index[-1]))
+    lift = any(issubclass(w.category, WheelLiftWarning) for w in caught)
+    note = (f"textbook quarter car (400 kg corner) with ride frequency and damping giving the "
+            f"identified body mode, over the {bump['shape']} bump {bump['height_m']:g} m high "
+            f"and {bump['length_m']:g} m long at {ident.speed_kmh:.1f} km/h, front axle plus "
+            f"rear axle {ident.delay_s:.3f} s later (amplitudes {ident.amp_front:.2f} and "
+            f"{ident.amp_rear:.2f}); aligned by cross-correlation: model time + "
+            f"{shift:.2f} s = recording time" + ("; the model's tyre left the road"
+                                                  if lift else ""))
+    return Step({"model": model_df, "shift": shift}, note)
+
+
+def comfort_table(rec, model_df, shift: float, window: float = 6.0) -> Step:
+    """ISO 2631-1 (W_k, vertical) of the recording and of the model over the same window,
+    starting 1 s before the model's crossing."""
+    t0 = shift + model_df.index[0]
+    a_rec = rec.data["az"]
+    a_rec = a_rec[(a_rec.index >= t0) & (a_rec.index <= t0 + window)]
+    a_mod = pd.Series(model_df["az"].to_numpy(), index=model_df.index + shift, name="az")
+    a_mod = comfort.resample(a_mod[(a_mod.index >= t0) & (a_mod.index <= t0 + window)],
+                             1.0 / float(np.median(np.diff(a_rec.index))))
+    label = "recording" + (" (synthetic)" if getattr(rec, "is_synthetic", False) else "")
+    tab = comfort.summary({label: a_rec, "model": a_mod}, weighting="Wk",
+                          min_fs=min(100.0, 1.0 / float(np.median(np.diff(a_rec.index)))))
+    return Step(tab, f"ISO 2631-1, vertical (W_k), over {window:g} s around the crossing; "
+                     "evaluated at the record's rate (ISO asks for 160 Hz for W_k: a 100 Hz "
+                     "record misses the 50-80 Hz part, negligible for a body response)")
+
+
+@dataclass
+class Analysis:
+    """Every step's result and note."""
+
+    steps: dict = field(default_factory=dict)
+
+    def __getitem__(self, name):
+        return self.steps[name].value
+
+    def notes(self) -> str:
+        return "\n".join(f"{k}: {s.note}" for k, s in self.steps.items())
+
+
+def analyse(path, bump: dict, wheelbase: float | None = None, speed: float | None = None,
+            forward=None, up=None, read_options=None, identify_options=None) -> Analysis:
+    """All the steps on one file (see the module docstring)."""
+    out = Analysis()
+    out.steps["read"] = load(path, **(read_options or {}))
+    out.steps["frame"] = vehicle_frame(out["read"], forward=forward, up=up)
+    rec = out["frame"]
+    out.steps["crossing"] = find_crossing(rec)
+    out.steps["identify"] = identify_car(rec, bump, wheelbase=wheelbase, speed=speed,
+                                         **(identify_options or {}))
+    out.steps["model"] = simulate_match(rec, out["identify"], bump)
+    m = out["model"]
+    out.steps["comfort"] = comfort_table(rec, m["model"], m["shift"])
+    return out
+
+
+__all__ = ["Analysis", "FS", "Step", "analyse", "comfort_table", "find_crossing",
+           "identify_car", "load", "quarter_car_params", "simulate_match", "vehicle_frame"]

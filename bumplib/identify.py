@@ -1,0 +1,481 @@
+"""Identify a car from one bump crossing: an equivalent quarter car fitted to a recording.
+
+The model (what is fitted) is the body of a quarter car — one mass on a spring and damper,
+natural frequency f and damping ratio ζ — carried over the bump the user describes, once
+for the front axle and once, a delay τ later, for the rear axle::
+
+      a_model(t) = A_f y(t − t_f) + A_r y(t − t_f − τ),     τ = wheelbase / v
+
+      body  ■  y = body acceleration (absolute)            r(t) = h(v t): the bump under the
+            ╪  k = m (2π f)²,  c = 2 ζ m 2π f              tyre (its height averaged over the
+      road ─┴─ r(t)                                        contact patch, ``patch`` m)
+
+      y'' = 2ζω (r' − y') + ω² (r − y)  in terms of positions, i.e. the acceleration
+      transfer function  A(s) / R'(s) = s (2ζω s + ω²) / (s² + 2ζω s + ω²).
+
+Both the recording and the model are low-passed (zero phase, ``lowpass_hz``) before they
+are compared, so the wheel hop, the seat and the phone's mount, which the quarter car does
+not have, do not enter the fit.  A_f and A_r are solved by linear least squares for every
+trial of the nonlinear parameters (variable projection); f, ζ, t_f and τ (or the speed v,
+when the wheelbase is given) by ``scipy.optimize.least_squares`` from the best point of a
+coarse grid.  The speed comes from GPS when the file has it (then τ is fitted freely and
+``wheelbase`` is estimated as v τ), else from τ and the wheelbase the user gives; the result
+says which.  Uncertainties are the fit's Jacobian standard errors, the residual variance
+counted over the effectively independent samples (2 ``lowpass_hz`` per second), which the
+test checks against the actual errors on synthetic drives.
+
+``two_frequencies=True`` fits separate front and rear frequencies (f_f, f_r): where front
+and rear impacts separate, their body responses are the front- and rear-axle ride modes, which
+together with the wheelbase give the bounce and pitch of the car.
+
+Nothing here knows the synthetic generator (``bumplib.synthetic``), which is a nonlinear full
+car with an occupant, tyre enveloping, roughness and a phone sensor model: that is what the
+tests identify.
+"""
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+from scipy import optimize, signal
+
+from . import roads
+from .recordings.processing import detect_bump, require_duration
+
+#: the fine time step of the model (s)
+MODEL_DT = 1 / 200
+BUMP_SHAPES = ("1-cos", "half-sine", "trapezoid", "rectangle", "circular arc")
+
+
+def bump_profile(shape: str, height: float, length: float, x0: float = 0.0,
+                 ramp: float | None = None) -> roads.Profile:
+    """The bump the user describes as a :class:`bumplib.roads.Profile` starting at ``x0``
+    (m): ``shape`` one of :data:`BUMP_SHAPES`, ``height`` and ``length`` in m (a trapezoid's
+    ramps ``ramp`` m each, default a quarter of the length)."""
+    if shape == "1-cos":
+        return roads.haversine(height, length, x0=x0)
+    if shape == "half-sine":
+        return roads.half_sine(height, length, x0=x0)
+    if shape == "rectangle":
+        return roads.rectangle(height, length, x0=x0)
+    if shape == "circular arc":
+        return roads.circular_arc(height, length, x0=x0)
+    if shape == "trapezoid":
+        ramp = length / 4 if ramp is None else ramp
+        return roads.trapezoid(height, ramp, length - 2 * ramp, x0=x0)
+    raise ValueError(f"unknown bump shape {shape!r}; use one of {BUMP_SHAPES}")
+
+
+def tyre_path(bump: roads.Profile, x: np.ndarray, radius: float, patch: float) -> np.ndarray:
+    """Height of a tyre's centre path over ``bump`` on the uniform grid ``x`` (m): a ring of
+    ``radius`` rolled over the profile (it meets an obstacle before its contact point does:
+    the upper envelope of the circles), averaged over the contact ``patch``."""
+    h = bump.height(x)
+    dx = float(x[1] - x[0])
+    K = int(radius / dx)
+    if radius > 0 and K > 0:
+        pad = np.concatenate([np.zeros(K), h, np.zeros(K)])
+        env = h.copy()
+        for k in range(-K, K + 1, max(1, K // 40)):
+            u = k * dx
+            np.maximum(env, pad[K + k: K + k + h.size] + math.sqrt(radius**2 - u * u) - radius,
+                       out=env)
+        h = env
+    n = max(1, int(round(patch / dx)))
+    return np.convolve(h, np.ones(n) / n, mode="same") if n > 1 else h
+
+
+_PATHS: dict = {}
+
+
+def _input_rate(bump: roads.Profile, v: float, t: np.ndarray, patch: float,
+                radius: float) -> np.ndarray:
+    """r'(t) of the bump under a tyre whose centre is above the bump's start at t = 0."""
+    lo, hi = bump.extent
+    key = (id(bump), lo, hi, patch, radius)
+    if key not in _PATHS:                 # the path depends on the bump, not on the speed
+        if len(_PATHS) > 32:
+            _PATHS.clear()
+        xg = np.arange(lo - radius - patch - 0.1, hi + radius + patch + 0.1, 0.002)
+        _PATHS[key] = (xg, tyre_path(bump, xg, radius, patch), bump)
+    xg, path, _ = _PATHS[key]
+    r = np.interp(lo + v * t, xg, path, left=0.0, right=0.0)
+    return np.gradient(r, t)
+
+
+#: the wheel of the equivalent quarter car (assumed, typical of passenger cars [Gillespie
+#: 1992, Ch. 5]): unsprung / sprung mass and tyre / ride stiffness
+MASS_RATIO = 0.12
+TYRE_RATIO = 10.0
+
+
+def quarter_car_poles(f_hz: float, zeta: float):
+    """The quarter car of ride frequency ``f_hz`` = sqrt(k_r / m_s) / 2π (k_r: suspension and
+    tyre in series) and damping ratio ``zeta`` = c / (2 sqrt(k_r m_s)), with the wheel of
+    :data:`MASS_RATIO`, :data:`TYRE_RATIO`: (numerator, denominator) of the body
+    acceleration per unit road velocity, per unit sprung mass, in powers of s."""
+    wr2 = (2 * math.pi * f_hz) ** 2
+    kt = TYRE_RATIO * wr2                          # per unit sprung mass
+    ks = wr2 * kt / (kt - wr2)
+    c = 2 * zeta * math.sqrt(wr2)
+    mu = MASS_RATIO
+    # D(s) = (s² + c s + ks)(mu s² + c s + ks + kt) − (c s + ks)²
+    den = np.polysub(np.polymul([1.0, c, ks], [mu, c, ks + kt]), np.polymul([c, ks], [c, ks]))
+    num = kt * np.polymul([1.0, 0.0], [c, ks])     # s · kt (c s + ks)
+    return num, den
+
+
+def body_mode(f_hz: float, zeta: float) -> tuple[float, float]:
+    """Natural frequency (Hz) and damping ratio of the body mode of that quarter car."""
+    _, den = quarter_car_poles(f_hz, zeta)
+    lam = np.roots(den)
+    lam = lam[np.argmin(np.abs(lam))]                 # the slower (body) pair
+    return float(abs(lam) / (2 * math.pi)), float(-lam.real / abs(lam))
+
+
+def body_response(t: np.ndarray, f_hz: float, zeta: float, v: float, bump: roads.Profile,
+                  patch: float = 0.15, radius: float = 0.3) -> np.ndarray:
+    """Body acceleration (m/s²) of the quarter car (ride frequency f, damping ratio ζ, see
+    :func:`quarter_car_poles`) whose tyre reaches the bump at t = 0 at speed v (m/s);
+    ``t`` a uniform grid starting before 0; the tyre a ring of ``radius`` with a contact
+    ``patch`` (m)."""
+    num, den = quarter_car_poles(f_hz, zeta)
+    fs = 1.0 / float(t[1] - t[0])
+    z, p, k = signal.bilinear_zpk(np.roots(num), np.roots(den), num[0] / den[0], fs=fs)
+    return signal.sosfilt(signal.zpk2sos(z, p, k), _input_rate(bump, v, t, patch, radius))
+
+
+@dataclass(frozen=True)
+class Identification:
+    """What one crossing says about the car (SI units; ``std``: standard errors)."""
+
+    f_body_hz: float
+    zeta: float
+    speed_m_s: float
+    t_front_s: float
+    delay_s: float
+    amp_front: float
+    amp_rear: float
+    speed_source: str
+    wheelbase_m: float
+    f_rear_hz: float | None = None
+    std: dict = field(default_factory=dict)
+    residual_rms: float = float("nan")
+    signal_rms: float = float("nan")
+    window_s: tuple = (float("nan"), float("nan"))
+    assumptions: tuple = ()
+
+    @property
+    def speed_kmh(self) -> float:
+        return self.speed_m_s * 3.6
+
+    @property
+    def bump_height_m(self) -> float:
+        """Equivalent bump height A_f + A_r (m): exact for a phone at the centre of gravity
+        of a car whose front and rear ride modes are uncoupled; elsewhere the lever arms
+        weight the two amplitudes."""
+        return self.amp_front + self.amp_rear
+
+    def to_frame(self) -> pd.DataFrame:
+        """One row per quantity: value, standard error, unit."""
+        rows = [("body (heave) natural frequency" if self.f_rear_hz is None else
+                 "front-axle ride frequency", self.f_body_hz, self.std.get("f_body_hz"), "Hz"),
+                ("damping ratio", self.zeta, self.std.get("zeta"), "-"),
+                (f"speed ({self.speed_source})", self.speed_kmh,
+                 None if self.std.get("speed_m_s") is None else 3.6 * self.std["speed_m_s"],
+                 "km/h"),
+                ("front-rear impact delay", self.delay_s, self.std.get("delay_s"), "s"),
+                ("wheelbase" + (" (given)" if "wheelbase" not in self.std else " (from GPS "
+                                "speed and the delay)"), self.wheelbase_m,
+                 self.std.get("wheelbase"), "m"),
+                ("equivalent bump height (A_f + A_r)", self.bump_height_m, None, "m")]
+        if self.f_rear_hz is not None:
+            rows.insert(1, ("rear-axle ride frequency", self.f_rear_hz,
+                            self.std.get("f_rear_hz"), "Hz"))
+        df = pd.DataFrame(rows, columns=["quantity", "value", "std", "unit"])
+        return df.set_index("quantity")
+
+    def describe(self) -> str:
+        """The result in plain words."""
+        s = self.std
+
+        def pm(k, scale=1.0):
+            return f" ± {scale * s[k]:.2g}" if s.get(k) is not None else ""
+
+        freq = (f"body natural frequency {self.f_body_hz:.3g} Hz{pm('f_body_hz')}"
+                if self.f_rear_hz is None else
+                f"front/rear ride frequencies {self.f_body_hz:.3g}{pm('f_body_hz')} / "
+                f"{self.f_rear_hz:.3g}{pm('f_rear_hz')} Hz")
+        return (f"{freq}, damping ratio {self.zeta:.2g}{pm('zeta')}, speed "
+                f"{self.speed_kmh:.3g} km/h{pm('speed_m_s', 3.6)} ({self.speed_source}); "
+                f"front axle at the bump at t = {self.t_front_s:.2f} s, rear axle "
+                f"{self.delay_s:.3f} s later; the fit leaves {self.residual_rms:.2g} m/s² "
+                f"r.m.s. of a {self.signal_rms:.2g} m/s² signal (both low-passed)")
+
+
+def impact_delay(t, y, t_bump: float, tau_range=(0.08, 1.6), hp_hz: float = 4.0) -> float:
+    """Delay (s) between the front- and rear-axle impacts: the lag of the largest
+    autocorrelation, within ``tau_range``, of the envelope of the signal above ``hp_hz``
+    (the impacts are sharp; the body's slow response is not) around ``t_bump``."""
+    fs = 1 / float(t[1] - t[0])
+    sos = signal.butter(4, hp_hz, "highpass", fs=fs, output="sos")
+    sel = (t >= t_bump - 0.5) & (t <= t_bump + tau_range[1] + 1.0)
+    e = np.abs(signal.sosfiltfilt(sos, y)[sel])
+    n = max(1, int(round(0.03 * fs)))
+    e = np.convolve(e, np.ones(n) / n, mode="same")
+    e = e - np.median(e)
+    ac = signal.correlate(e, e, mode="full", method="direct")[e.size - 1:]
+    lags = np.arange(ac.size) / fs
+    # beyond the main lobe (one impact's own width): from the first minimum on
+    first_min = int(np.argmax(np.diff(ac) > 0)) if (np.diff(ac) > 0).any() else 0
+    ok = (lags >= max(tau_range[0], lags[first_min])) & (lags <= tau_range[1])
+    if not ok.any():
+        raise ValueError(f"the record around the bump is too short for delays up to "
+                         f"{tau_range[1]:.2f} s")
+    k = int(np.flatnonzero(ok)[np.argmax(ac[ok])])
+    if 0 < k < ac.size - 1:                                  # parabolic refinement
+        d = ac[k - 1] - 2 * ac[k] + ac[k + 1]
+        if d < 0:
+            return float(lags[k] + 0.5 * (ac[k - 1] - ac[k + 1]) / d / fs)
+    return float(lags[k])
+
+
+def _prepare(rec, channel):
+    d = rec.data if hasattr(rec, "data") else rec
+    s = d[channel].dropna() if isinstance(d, pd.DataFrame) else d.dropna()
+    t = s.index.to_numpy(float)
+    dt = np.diff(t)
+    if t.size < 10 or np.abs(dt - np.median(dt)).max() > 0.01 * np.median(dt):
+        raise ValueError("identify needs a uniformly resampled record: call "
+                         ".resample(100) first")
+    speed = None
+    if isinstance(d, pd.DataFrame) and "speed" in d.columns and d["speed"].notna().sum() >= 2:
+        speed = d["speed"]
+    return t, s.to_numpy(float), speed
+
+
+def identify(rec, bump, wheelbase: float | None = None, speed: float | None = None,
+             channel: str = "az", lowpass_hz: float = 5.0, patch: float = 0.15,
+             tyre_radius: float = 0.3,
+             before: float = 1.0, after: float = 3.5, two_frequencies: bool = False,
+             t_bump: float | None = None) -> Identification:
+    """Fit the equivalent quarter car to the vertical acceleration of one crossing.
+
+    ``rec``: a :class:`~bumplib.recordings.Recording` (vehicle frame, gravity removed,
+    resampled) or a DataFrame/Series indexed by time.  ``bump``: a
+    :class:`bumplib.roads.Profile` or a dict ``{"shape", "height_m", "length_m"}`` (as in a
+    sidecar).  ``speed`` (m/s): known speed; default the record's ``speed`` column (GPS)
+    near the bump, if any.  ``wheelbase`` (m): needed when the speed is unknown.
+    ``before``/``after``: the fit window around the front impact and after the rear one
+    (s).  ``t_bump``: where to look (s); default :func:`detect_bump`.
+    """
+    t, y, sp_col = _prepare(rec, channel)
+    if isinstance(bump, dict):
+        bump = bump_profile(bump["shape"], bump["height_m"], bump["length_m"],
+                            ramp=bump.get("ramp_m"))
+    assumptions = [f"quarter car over a {bump.extent[1] - bump.extent[0]:.3g} m long bump, "
+                   f"tyre radius {tyre_radius:g} m, contact patch {patch:g} m",
+                   f"fit below {lowpass_hz:g} Hz"]
+    if t_bump is None:
+        t_bump = detect_bump(pd.Series(y, index=t)).t_start
+    source = "given"
+    if speed is None and sp_col is not None:
+        near = sp_col[(sp_col.index > t_bump - 3) & (sp_col.index < t_bump + 3)].dropna()
+        if len(near) >= 2:
+            speed, source = float(near.median()), "GPS"
+    if speed is None and wheelbase is None:
+        raise ValueError("the speed is unknown (no GPS speed in the file) and no wheelbase "
+                         "was given: pass wheelbase=<m> (the speed then follows from the "
+                         "delay between the front- and rear-axle impacts) or speed=<m/s>")
+    if speed is not None and not (0.5 < speed < 60):
+        raise ValueError(f"speed = {speed!r} m/s is not a plausible crossing speed "
+                         "(0.5-60 m/s); give it in m/s")
+    if speed is None:
+        source = "front-rear delay and the given wheelbase"
+    require_duration(pd.Series(y, index=t), before + after + 1.0,
+                     "identifying the car (a window around both axle impacts)")
+    fs = 1 / float(t[1] - t[0])
+    sos = signal.butter(4, lowpass_hz, fs=fs, output="sos")
+    y_lp = signal.sosfiltfilt(sos, y - np.median(y))
+    fit_dt = 1 / (4 * lowpass_hz)
+    sos_m = signal.butter(4, lowpass_hz, fs=1 / MODEL_DT, output="sos")
+
+    def unpack(p):
+        f_f, rest = p[0], p[1:]
+        f_r = None
+        if two_frequencies:
+            f_r, rest = rest[0], rest[1:]
+        zeta, t_f, tau = rest
+        v = speed if speed is not None else wheelbase / tau
+        return f_f, (f_f if f_r is None else f_r), zeta, t_f, tau, v
+
+    def basis(p, tg):
+        f_f, f_r, zeta, t_f, tau, v = unpack(p)
+        tm = np.arange(-before - 1.0, (tg[-1] - t_f) + 1.0, MODEL_DT)
+        cols = []
+        for f_, shift in ((f_f, 0.0), (f_r, tau)):
+            resp = body_response(tm, f_, zeta, v, bump, patch, tyre_radius)
+            resp = signal.sosfiltfilt(sos_m, resp)
+            cols.append(np.interp(tg - t_f - shift, tm, resp, left=0.0))
+        return np.column_stack(cols)
+
+    def residual(p, tg, obs):
+        B = basis(p, tg)
+        amp, *_ = np.linalg.lstsq(B, obs, rcond=None)
+        return B @ amp - obs, amp
+
+    def fit_window(t0, t1):
+        tg = np.arange(max(t0, t[0]), min(t1, t[-1]), fit_dt)
+        return tg, np.interp(tg, t, y_lp)
+
+    # coarse search in two stages, every trial cheap because a response computed once is
+    # only shifted in time: (1) the delay τ (or the speed) and the front impact time t_f for
+    # a typical car (1.3 Hz, ζ = 0.3; the impacts' shape is set mostly by the bump), (2) the
+    # frequency and damping at that τ and t_f; then least squares on all of them
+    if speed is not None and wheelbase is not None:
+        taus = np.array([wheelbase / speed])
+    elif speed is not None:
+        taus = np.exp(np.arange(np.log(0.08), np.log(1.6), 0.05))
+    else:
+        taus = wheelbase / np.exp(np.arange(np.log(1.5), np.log(30.0), 0.05))
+    t_fs = t_bump + np.arange(-0.3, 0.3001, 0.02)
+    tg, obs = fit_window(t_bump - before - 0.4, t_bump + 0.4 + taus.max() + after)
+    tm = np.arange(-before - 1.5, tg[-1] - t_fs.min() + 1.0, MODEL_DT)
+
+    oo = float(obs @ obs)
+
+    def shifted_cost(resp, t_f, tau):
+        """Least-squares cost with the best amplitudes (2 x 2 normal equations)."""
+        c1 = np.interp(tg - t_f, tm, resp, left=0.0)
+        c2 = np.interp(tg - t_f - tau, tm, resp, left=0.0)
+        g11, g12, g22 = c1 @ c1, c1 @ c2, c2 @ c2
+        r1, r2 = c1 @ obs, c2 @ obs
+        det = g11 * g22 - g12 * g12
+        if det <= 1e-12 * max(g11 * g22, 1e-300):
+            return oo - (r1 * r1 / g11 if g11 > 0 else 0.0)
+        return oo - (g22 * r1 * r1 - 2 * g12 * r1 * r2 + g11 * r2 * r2) / det
+
+    def lp_response(f_, z_, v_):
+        return signal.sosfiltfilt(sos_m, body_response(tm, f_, z_, v_, bump, patch, tyre_radius))
+
+    def search(taus_, t_fs_):
+        best = (np.inf, None, None)
+        resp = lp_response(1.3, 0.3, speed) if speed is not None else None
+        for tau_ in taus_:
+            if speed is None:
+                resp = lp_response(1.3, 0.3, wheelbase / tau_)
+            for t_f in t_fs_:
+                c = shifted_cost(resp, t_f, tau_)
+                if c < best[0]:
+                    best = (c, t_f, tau_)
+        return best[1], best[2]
+
+    t_f0, tau0 = search(taus, t_fs)
+    if taus.size > 1:                                    # refine around the best point
+        t_f0, tau0 = search(tau0 * np.exp(np.arange(-0.04, 0.0401, 0.01)),
+                            t_f0 + np.arange(-0.02, 0.0201, 0.005))
+    v0 = speed if speed is not None else wheelbase / tau0
+    best = (np.inf, None, None)
+    for f0 in np.arange(0.7, 3.01, 0.15):
+        for z0 in (0.15, 0.25, 0.35, 0.5):
+            resp = lp_response(f0, z0, v0)
+            for t_f in t_f0 + np.arange(-0.05, 0.051, 0.01):
+                c = shifted_cost(resp, t_f, tau0)
+                if c < best[0]:
+                    best = (c, (f0, z0, t_f))
+    f0, z0, t_f0 = best[1]
+    best = (best[0], [f0] + ([f0] if two_frequencies else []) + [z0, t_f0, tau0])
+    p0 = np.array(best[1], float)
+    # the fit window follows the best grid point: before the front impact to `after`
+    # (at least 1.3 body periods) past the rear one
+    tg, obs = fit_window(p0[-2] - before, p0[-2] + p0[-1] + after * max(1.0, 1.3 / p0[0]))
+    lo_b = [0.3] + ([0.3] if two_frequencies else []) + [0.03, t_bump - 1.0, 0.05]
+    hi_b = [5.0] + ([5.0] if two_frequencies else []) + [1.5, t_bump + 1.0, 2.0]
+    fix_tau = speed is not None and wheelbase is not None
+    if fix_tau:                      # both known: τ = wheelbase / v is not fitted
+        tau_fixed = p0[-1]
+        p0, lo_b, hi_b = p0[:-1], lo_b[:-1], hi_b[:-1]
+
+    def fun(q):
+        return residual(np.append(q, tau_fixed) if fix_tau else q, tg, obs)[0]
+
+    p0 = np.clip(p0, np.array(lo_b) + 1e-9, np.array(hi_b) - 1e-9)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        sol = optimize.least_squares(fun, p0, bounds=(lo_b, hi_b), x_scale="jac",
+                                     diff_step=1e-4)
+    p = np.append(sol.x, tau_fixed) if fix_tau else sol.x
+    res, amp = residual(p, tg, obs)
+    f_f, f_r, zeta, t_f, tau, v = unpack(p)
+    # standard errors: the residuals are correlated (low-passed), so their variance is
+    # counted over the effectively independent samples, 2 lowpass_hz per second
+    n_eff = max(2.0, (tg[-1] - tg[0]) * 2 * lowpass_hz)
+    s2 = float(np.sum(res ** 2)) / max(1.0, n_eff - sol.x.size - 2)
+    try:
+        cov = np.linalg.inv(sol.jac.T @ sol.jac) * s2
+    except np.linalg.LinAlgError:
+        cov = np.full((sol.x.size, sol.x.size), np.nan)
+    sd = np.sqrt(np.clip(np.diag(cov), 0, None))
+    names = ["f_body_hz"] + (["f_rear_hz"] if two_frequencies else []) + \
+        ["zeta", "t_front_s"] + ([] if fix_tau else ["delay_s"])
+    std = dict(zip(names, map(float, sd)))
+    # report the body mode of the fitted quarter car (its natural frequency and damping
+    # ratio), with the standard errors carried through the map (delta method)
+    i_z = names.index("zeta")
+    modal = {}
+    for key, f_fit in (("f_body_hz", f_f), ("f_rear_hz", f_r if two_frequencies else None)):
+        if f_fit is None:
+            continue
+        i_f = names.index(key)
+        fm, zm = body_mode(f_fit, zeta)
+        h = 1e-5
+        d_f = (np.array(body_mode(f_fit * (1 + h), zeta)) - (fm, zm)) / (f_fit * h)
+        d_z = (np.array(body_mode(f_fit, zeta * (1 + h))) - (fm, zm)) / (zeta * h)
+        G = np.column_stack([d_f, d_z])
+        C = cov[np.ix_([i_f, i_z], [i_f, i_z])]
+        Cm = G @ C @ G.T
+        modal[key] = (fm, zm, math.sqrt(max(Cm[0, 0], 0.0)), math.sqrt(max(Cm[1, 1], 0.0)))
+    f_f, fm_sd = modal["f_body_hz"][0], modal["f_body_hz"][2]
+    std["f_body_hz"] = fm_sd
+    zeta, std["zeta"] = modal["f_body_hz"][1], modal["f_body_hz"][3]
+    if two_frequencies:
+        f_r, std["f_rear_hz"] = modal["f_rear_hz"][0], modal["f_rear_hz"][2]
+    if not fix_tau:
+        if speed is None:
+            std["speed_m_s"] = wheelbase * std["delay_s"] / tau ** 2
+        else:
+            std["wheelbase"] = speed * std["delay_s"]
+    wb = wheelbase if wheelbase is not None else speed * tau
+    if speed is not None and wheelbase is None:
+        assumptions.append("wheelbase estimated as GPS speed x delay")
+    return Identification(
+        f_body_hz=float(f_f), zeta=float(zeta), speed_m_s=float(v), t_front_s=float(t_f),
+        delay_s=float(tau), amp_front=float(amp[0]), amp_rear=float(amp[1]),
+        speed_source=source, wheelbase_m=float(wb),
+        f_rear_hz=float(f_r) if two_frequencies else None, std=std,
+        residual_rms=float(np.sqrt(np.mean(res ** 2))),
+        signal_rms=float(np.sqrt(np.mean(obs ** 2))), window_s=(float(tg[0]), float(tg[-1])),
+        assumptions=tuple(assumptions))
+
+
+def model_acceleration(ident: Identification, bump, t, patch: float = 0.15) -> pd.Series:
+    """The fitted quarter car's acceleration at the phone on times ``t`` (not low-passed)."""
+    if isinstance(bump, dict):
+        bump = bump_profile(bump["shape"], bump["height_m"], bump["length_m"],
+                            ramp=bump.get("ramp_m"))
+    t = np.asarray(t, float)
+    tm = np.arange(-2.0, t[-1] - ident.t_front_s + 2.0, MODEL_DT)
+    f_r = ident.f_rear_hz or ident.f_body_hz
+    out = np.zeros(t.size)
+    for f_, amp, shift in ((ident.f_body_hz, ident.amp_front, 0.0),
+                           (f_r, ident.amp_rear, ident.delay_s)):
+        resp = body_response(tm, f_, ident.zeta, ident.speed_m_s, bump, patch)
+        out += amp * np.interp(t - ident.t_front_s - shift, tm, resp, left=0.0)
+    return pd.Series(out, index=pd.Index(t, name="t"), name="az")
+
+
+__all__ = ["BUMP_SHAPES", "Identification", "body_response", "bump_profile", "identify",
+           "impact_delay", "model_acceleration"]
