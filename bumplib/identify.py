@@ -167,6 +167,8 @@ class Identification:
     signal_rms: float = float("nan")
     window_s: tuple = (float("nan"), float("nan"))
     assumptions: tuple = ()
+    #: the height of the bump the user described (m): the amplitudes are relative to it
+    bump_height_given_m: float = float("nan")
 
     @property
     def speed_kmh(self) -> float:
@@ -174,10 +176,11 @@ class Identification:
 
     @property
     def bump_height_m(self) -> float:
-        """Equivalent bump height A_f + A_r (m): exact for a phone at the centre of gravity
-        of a car whose front and rear ride modes are uncoupled; elsewhere the lever arms
-        weight the two amplitudes."""
-        return self.amp_front + self.amp_rear
+        """Equivalent bump height (A_f + A_r) x the described height (m): the amplitudes are
+        relative to the response to the described bump, and for a phone at the centre of
+        gravity of a car whose front and rear ride modes are uncoupled they add up to 1 when
+        the bump is as described; elsewhere the lever arms weight them."""
+        return (self.amp_front + self.amp_rear) * self.bump_height_given_m
 
     def to_frame(self) -> pd.DataFrame:
         """One row per quantity: value, standard error, unit."""
@@ -191,7 +194,10 @@ class Identification:
                 ("wheelbase" + (" (given)" if "wheelbase" not in self.std else " (from GPS "
                                 "speed and the delay)"), self.wheelbase_m,
                  self.std.get("wheelbase"), "m"),
-                ("equivalent bump height (A_f + A_r)", self.bump_height_m, None, "m")]
+                ("front, rear amplitude (A_f, A_r)", f"{self.amp_front:.2f}, "
+                 f"{self.amp_rear:.2f}", None, "-"),
+                ("equivalent bump height (A_f + A_r) x described", self.bump_height_m, None,
+                 "m")]
         if self.f_rear_hz is not None:
             rows.insert(1, ("rear-axle ride frequency", self.f_rear_hz,
                             self.std.get("f_rear_hz"), "Hz"))
@@ -276,6 +282,7 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
     if isinstance(bump, dict):
         bump = bump_profile(bump["shape"], bump["height_m"], bump["length_m"],
                             ramp=bump.get("ramp_m"))
+    bump_h = float(np.max(bump.height(np.linspace(*bump.extent, 401))))
     assumptions = [f"quarter car over a {bump.extent[1] - bump.extent[0]:.3g} m long bump, "
                    f"tyre radius {tyre_radius:g} m, contact patch {patch:g} m",
                    f"fit below {lowpass_hz:g} Hz"]
@@ -458,7 +465,7 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
         f_rear_hz=float(f_r) if two_frequencies else None, std=std,
         residual_rms=float(np.sqrt(np.mean(res ** 2))),
         signal_rms=float(np.sqrt(np.mean(obs ** 2))), window_s=(float(tg[0]), float(tg[-1])),
-        assumptions=tuple(assumptions))
+        assumptions=tuple(assumptions), bump_height_given_m=float(bump_h))
 
 
 def model_acceleration(ident: Identification, bump, t, patch: float = 0.15) -> pd.Series:

@@ -105,6 +105,10 @@ PAPERS: dict[str, Paper] = {p.id: p for p in (
           "ISO 2631-1:1997, Mechanical vibration and shock — Evaluation of human exposure to "
           "whole-body vibration — Part 1: General requirements",
           "06_iso2631_comfort.ipynb"),
+    Paper("your_recording", "Your own recording: a car identified from one bump crossing",
+          "bumplib's own worked example (notebook 07): any supported phone export, the "
+          "equivalent quarter car of bumplib.identify, ISO 2631-1:1997",
+          "07_your_recording.ipynb"),
 )}
 
 

@@ -1,0 +1,112 @@
+"""Notebook 07's pipeline (bumplib.crossing) on one crossing written in every real export.
+
+One synthetic drive (bumplib.synthetic) is written as each app writes it — phyphox CSV and
+Excel, Sensor Logger zip from Android and from an iPhone (without "Standardise Units &
+Frames"), Sensor Logger folder, SensorLog, Physics Toolbox g-Force Meter and Linear
+Accelerometer — and every file goes through the same steps with only the path changed (the
+linear-acceleration export, which has no gravity, also needs ``up``).  They must agree with
+each other and with the drive's truth.
+"""
+import dataclasses
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy import signal
+
+import bumplib as bl
+from bumplib import synthetic as syn
+from bumplib.synthetic import cases
+
+HERE = Path(__file__).parent
+_spec = importlib.util.spec_from_file_location(
+    "make_format_fixtures", HERE / "fixtures" / "measured" / "make_format_fixtures.py")
+fx = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(fx)
+
+SEED = 2100
+
+
+@pytest.fixture(scope="module")
+def drive(tmp_path_factory):
+    """One crossing written in every format: {name: (path, read/analyse options)}."""
+    sc = cases.identification_case(SEED)
+    sc = dataclasses.replace(sc, duration=8.0, t_bump=3.0)
+    res = syn.simulate_all([sc])[0]
+    ts, a = res["channels"]["phone"]                 # phone axes, Android sign, m/s²
+    speed_t, speed_v = res["speed"]
+    d = tmp_path_factory.mktemp("formats")
+    # the phone's gravity sensor: a low-passed total acceleration (what the apps' fusion gives)
+    g = signal.sosfiltfilt(signal.butter(2, 0.3, fs=100.0, output="sos"), a, axis=0)
+    fixes = (speed_t[::100], speed_v[::100])           # a GPS fix every second
+    out = {}
+
+    def put(name, data, **opts):
+        p = d / name
+        p.write_bytes(data if isinstance(data, bytes) else data.encode())
+        out[name] = (p, opts)
+
+    put("phyphox.csv", syn.write_phyphox(ts, a))
+    put("phyphox.xlsx", fx.phyphox_xlsx(ts, a, missing=False))
+    put("sensor_logger_android.zip",
+        fx.zipped(fx.sensor_logger("Android", t=ts, a=a, gravity=g, speed=fixes)))
+    put("sensor_logger_ios.zip",
+        fx.zipped(fx.sensor_logger("iOS", standardised=False, t=ts, a=a, gravity=g,
+                                   speed=fixes)))
+    folder = d / "sensor_logger_folder"
+    folder.mkdir()
+    for n, b in fx.sensor_logger("iOS", t=ts, a=a, gravity=g, speed=fixes).items():
+        (folder / n).write_bytes(b)
+    out["sensor_logger_folder"] = (folder, {})
+    put("sensorlog.csv", syn.write_sensorlog(ts, a, speed_t, speed_v))
+    put("physics_toolbox.csv", syn.write_physics_toolbox(ts, a))
+    put("physics_toolbox_linear.csv", fx.physics_toolbox_linear(ts, a - g),
+        up=tuple(g.mean(axis=0)))
+    truth = {"speed": float(np.mean(speed_v[(speed_t > 3.0) & (speed_t < 3.4)])),
+             **cases.truth(sc.vehicle)}
+    return sc, out, truth
+
+
+FORMATS = {"phyphox.csv": "phyphox", "phyphox.xlsx": "phyphox-xlsx",
+           "sensor_logger_android.zip": "sensor-logger-export",
+           "sensor_logger_ios.zip": "sensor-logger-export",
+           "sensor_logger_folder": "sensor-logger-export", "sensorlog.csv": "sensorlog",
+           "physics_toolbox.csv": "physics-toolbox",
+           "physics_toolbox_linear.csv": "physics-toolbox-linear"}
+
+
+@pytest.fixture(scope="module")
+def analysed(drive):
+    sc, files, _ = drive
+    fwd = syn.forward_axis(sc.sensors[0])
+    return {name: bl.crossing.analyse(path, sc.bump, wheelbase=sc.vehicle.wheelbase,
+                                      forward=fwd, up=opts.get("up"))
+            for name, (path, opts) in files.items()}
+
+
+@pytest.mark.parametrize("name", list(FORMATS))
+def test_every_export_goes_through_notebook_07(analysed, drive, name):
+    _, _, truth = drive
+    a = analysed[name]
+    assert a["read"].format == FORMATS[name]
+    ident = a["identify"]
+    print(name, "|", a.notes().splitlines()[3])
+    gps = name.startswith(("sensorlog", "sensor_logger"))
+    assert ident.speed_source == ("GPS" if gps else "front-rear delay and the given wheelbase")
+    assert ident.speed_m_s == pytest.approx(truth["speed"], rel=0.05)
+    assert ident.f_body_hz == pytest.approx(truth["f_body_hz"], rel=0.10)
+    tab = a["comfort"]
+    assert list(tab.index) == ["recording (synthetic)" if a["read"].is_synthetic else
+                               "recording", "model"]
+    assert (tab["a_w (m/s²)"] > 0).all()
+
+
+def test_all_exports_agree(analysed):
+    """The same crossing read from every app's export gives the same car (the exports differ
+    only in their number format, units and sign convention)."""
+    ref = analysed["phyphox.csv"]["identify"]
+    for name, a in analysed.items():
+        got = a["identify"]
+        assert got.f_body_hz == pytest.approx(ref.f_body_hz, rel=0.03), name
+        assert got.zeta == pytest.approx(ref.zeta, rel=0.10), name
