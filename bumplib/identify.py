@@ -194,8 +194,8 @@ class Identification:
                 ("wheelbase" + (" (given)" if "wheelbase" not in self.std else " (from GPS "
                                 "speed and the delay)"), self.wheelbase_m,
                  self.std.get("wheelbase"), "m"),
-                ("front, rear amplitude (A_f, A_r)", f"{self.amp_front:.2f}, "
-                 f"{self.amp_rear:.2f}", None, "-"),
+                ("front-axle amplitude A_f", self.amp_front, None, "-"),
+                ("rear-axle amplitude A_r", self.amp_rear, None, "-"),
                 ("equivalent bump height (A_f + A_r) x described", self.bump_height_m, None,
                  "m")]
         if self.f_rear_hz is not None:

@@ -8,22 +8,15 @@ linear-acceleration export, which has no gravity, also needs ``up``).  They must
 each other and with the drive's truth.
 """
 import dataclasses
-import importlib.util
-from pathlib import Path
 
 import numpy as np
 import pytest
+from fixtures.measured import make_format_fixtures as fx
 from scipy import signal
 
 import bumplib as bl
 from bumplib import synthetic as syn
 from bumplib.synthetic import cases
-
-HERE = Path(__file__).parent
-_spec = importlib.util.spec_from_file_location(
-    "make_format_fixtures", HERE / "fixtures" / "measured" / "make_format_fixtures.py")
-fx = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(fx)
 
 SEED = 2100
 

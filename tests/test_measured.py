@@ -8,6 +8,7 @@ import matplotlib
 import numpy as np
 import pandas as pd
 import pytest
+from fixtures.measured import make_format_fixtures as fx
 
 from bumplib import measured as ms
 from bumplib.paths import measured_dir
@@ -18,14 +19,7 @@ FIX = Path(__file__).parent / "fixtures" / "measured"
 G0 = ms.G0
 
 
-def fixture_signal(n=30):
-    """The signal every fixture was written from (phone flat, screen up)."""
-    k = np.arange(n)
-    t = 0.01 * k + 0.0023
-    ax = 0.05 * np.sin(2 * np.pi * 1.3 * t)
-    ay = -0.02 + 0.01 * np.cos(2 * np.pi * 0.7 * t)
-    az = 9.81 + np.where((k >= 10) & (k < 20), 2.0 * np.sin(2 * np.pi * 8 * t), 0.0)
-    return t - t[0], np.column_stack([ax, ay, az])
+fixture_signal = fx.fixture_signal     # the signal every fixture was written from
 
 
 # ---- every format -------------------------------------------------------------------------

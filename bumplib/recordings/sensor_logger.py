@@ -21,7 +21,6 @@ COORDINATES.md, CROSSPLATFORM.md):
 """
 from __future__ import annotations
 
-import io
 import zipfile
 from pathlib import Path
 
@@ -212,18 +211,6 @@ def sibling_metadata(p: Path) -> dict:
     return {}
 
 
-def zip_bytes(files: dict) -> bytes:
-    """A zip of ``files`` ({name: bytes}) with fixed dates (for tests and fixtures)."""
-    buf = io.BytesIO()
-    with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as zf:
-        for name, data in files.items():
-            info = zipfile.ZipInfo(name, date_time=(2025, 1, 1, 0, 0, 0))
-            info.compress_type = zipfile.ZIP_DEFLATED
-            info.external_attr = 0o644 << 16
-            zf.writestr(info, data)
-    return buf.getvalue()
-
-
 __all__ = ["APP", "GRAVITY_HINT", "SENSOR_FILES", "files_of_folder", "files_of_zip",
            "is_export", "metadata", "platform_sign", "read_export", "read_table",
-           "sibling_metadata", "zip_bytes"]
+           "sibling_metadata"]
