@@ -112,3 +112,19 @@ def test_gps_speed_is_used_and_the_wheelbase_estimated():
     assert fit.wheelbase_m == pytest.approx(sc.vehicle.wheelbase, rel=0.05)
     with pytest.raises(ValueError, match="no wheelbase was given"):
         idf.identify(rec, sc.bump)
+
+
+def test_two_frequencies_separate_the_front_and_rear_ride():
+    """Where the axle impacts separate, front and rear ride frequencies are fitted apart
+    (with the wheelbase they give bounce and pitch)."""
+    prof = idf.bump_profile("1-cos", 0.07, 0.8)
+    t = np.arange(0.0, 8.0, 0.01)
+    ident = idf.Identification(f_body_hz=1.1, zeta=0.3, speed_m_s=6.0, t_front_s=2.0,
+                               delay_s=2.6 / 6.0, amp_front=0.5, amp_rear=0.5,
+                               speed_source="given", wheelbase_m=2.6, f_rear_hz=1.5)
+    y = idf.model_acceleration(ident, prof, t)
+    fit = idf.identify(y.to_frame(), {"shape": "1-cos", "height_m": 0.07, "length_m": 0.8},
+                       wheelbase=2.6, t_bump=2.0, two_frequencies=True)
+    assert fit.f_body_hz == pytest.approx(idf.body_mode(1.1, 0.3)[0], rel=1e-2)
+    assert fit.f_rear_hz == pytest.approx(idf.body_mode(1.5, 0.3)[0], rel=1e-2)
+    assert "rear-axle ride frequency" in fit.to_frame().index
