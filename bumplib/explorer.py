@@ -13,7 +13,7 @@ import html
 import warnings
 
 from . import roads
-from .simulate import WheelLiftWarning, simulate
+from .simulation import WheelLiftWarning, simulate
 
 __all__ = ["RECORD_S", "SHAPES", "bump_explorer", "evaluate", "make_bump"]
 
@@ -116,3 +116,6 @@ def bump_explorer(model, shape: str = "half-sine", height: float = 0.07, length:
     for control in (shape_w, height_w, length_w, speed_w):
         control.observe(box.update, names="value")
     return box
+
+
+__all__ = ["RECORD_S", "SHAPES", "X0", "bump_explorer", "evaluate", "label", "make_bump"]

@@ -9,7 +9,9 @@ import pytest
 import bumplib as bl
 
 ROOT = Path(__file__).resolve().parents[1]
-MODULES = sorted(m.name for m in pkgutil.walk_packages(bl.__path__, "bumplib."))
+# every module but the command-line entry points (importing a __main__ runs it)
+MODULES = sorted(m.name for m in pkgutil.walk_packages(bl.__path__, "bumplib.")
+                 if not m.name.endswith(".__main__"))
 
 
 @pytest.mark.parametrize("name", MODULES)

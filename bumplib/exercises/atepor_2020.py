@@ -51,3 +51,6 @@ def example_context() -> dict:
 
     p = load_params("atepor_2020")
     return {"p": p, "p_demo": p.replace(c_1=37.5, c_2=0.0, k_1=2e7), "Y": 5e-4, "L": 0.6}
+
+
+__all__ = ["amplitude_ratio", "example_context", "fold_onset", "resonance_speed"]

@@ -9,7 +9,7 @@ import warnings
 
 import sympy as sm
 
-from ..simulate import WheelLiftWarning
+from ..simulation import WheelLiftWarning
 from . import exercise
 
 
@@ -65,3 +65,6 @@ def example_context() -> dict:
     p = load_params("comsol_full_car")
     return {"p": p, "model": cfm.build(p), "speed": 10.0, "t_end": 4.0, "dt": 1e-3,
             "h_sine": 0.05}
+
+
+__all__ = ["example_context", "printed_eq6_column", "rear_delay", "scaled_heave"]

@@ -11,7 +11,7 @@ import math
 import numpy as np
 
 from .. import roads
-from ..simulate import simulate
+from ..simulation import simulate
 from . import exercise, open_exercise
 
 #: a_w below this is "not uncomfortable" (ISO 2631-1 Annex C)
@@ -110,3 +110,7 @@ def example_context() -> dict:
 
     return {"f": 2.0, "A": 1.5, "model": quarter_car.build(load_params("quarter_car")),
             "profile": roads.half_sine(0.07, 3.7, 5.0), "speed_kmh": 30, "tau": 0.5}
+
+
+__all__ = ["NOT_UNCOMFORTABLE", "RECORD_S", "crossing_vdv", "double_weighting_factor",
+           "example_context", "quiet_record_length", "seat_aw", "seat_reaction", "tau_dependent"]

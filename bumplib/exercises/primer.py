@@ -11,7 +11,7 @@ import warnings
 import numpy as np
 
 from .. import roads
-from ..simulate import WheelLiftWarning, simulate
+from ..simulation import WheelLiftWarning, simulate
 from . import exercise, open_exercise
 
 
@@ -86,3 +86,7 @@ def example_context() -> dict:
     p = load_params("quarter_car")
     return {"model": quarter_car.build(p), "p": p, "h": 0.07, "L": 2.0, "h_trap": 0.07,
             "ramp": 0.6, "top": 1.0, "speed_kmh": 20}
+
+
+__all__ = ["body_damping_ratio", "doubled_damping_ratio", "example_context",
+           "excitation_frequency", "first_lift_speed", "scaled_peak"]

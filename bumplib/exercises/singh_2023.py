@@ -53,3 +53,6 @@ def example_context() -> dict:
 
     p = load_params("singh_2023")
     return {"p": p, "model": SM.build(p), "h": 0.200, "speed_kmh": 75}
+
+
+__all__ = ["example_context", "linear_prediction", "literal_damping_ratio", "one_track_roll"]

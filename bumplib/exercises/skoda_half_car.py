@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import warnings
 
-from ..simulate import WheelLiftWarning
+from ..simulation import WheelLiftWarning
 from . import exercise, open_exercise
 
 
@@ -62,3 +62,6 @@ def example_context() -> dict:
     return {"model": skm.build(sk.as_simulated(p)), "A": p.printed["bump_height"],
             "L_p": p.printed["bump_rollover_length"], "p": p, "L_real": 0.32,
             "speed_kmh": 30}
+
+
+__all__ = ["example_context", "head_one_g_speed", "lowest_frequency", "rear_lifts"]

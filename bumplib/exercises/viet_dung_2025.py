@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from .. import liftoff
 from ..constants import STANDARD_GRAVITY
-from ..simulate import simulate
+from ..simulation import simulate
 from . import exercise, open_exercise
 
 
@@ -68,3 +68,7 @@ def example_context() -> dict:
 
     p = load_params("viet_dung_2025")
     return {"p": p, "model": vdm.build(p), "K_a_stiff": 12000.0, "t_end": 10.0, "dt": 1e-3}
+
+
+__all__ = ["aligned_ratio", "example_context", "no_step_min_tyre_force", "seat_static_deflection",
+           "stiff_seat_ratio"]
