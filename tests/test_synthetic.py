@@ -143,3 +143,10 @@ def test_every_sidecar_states_the_published_comparison():
                                        <= v["published_range"][1])
         else:
             assert pc["published"].startswith("none")
+
+
+def test_the_command_line_refuses_an_option_it_does_not_know(capsys):
+    # `python -m bumplib.synthetic -q` once wrote every recording into a folder named "-q"
+    with pytest.raises(SystemExit):
+        syn.main(["-q"])
+    assert "unrecognized arguments: -q" in capsys.readouterr().err

@@ -134,9 +134,16 @@ def compare_dirs(a, b) -> list[str]:
 
 
 def main(argv=None):
+    """Command line: ``python -m bumplib.synthetic [OUT_DIR]`` (default: ``data/measured``)."""
+    import argparse
+
     from ..paths import measured_dir
 
-    out = Path(argv[0]) if argv else measured_dir()
+    parser = argparse.ArgumentParser(prog="python -m bumplib.synthetic",
+                                     description="regenerate the synthetic recordings")
+    parser.add_argument("out_dir", nargs="?", type=Path, default=None,
+                        help="folder to write to (default: data/measured of the repository)")
+    out = parser.parse_args(argv).out_dir or measured_dir()
     paths = generate(out)
     total = sum(p.stat().st_size for p in paths)
     print(f"wrote {len(paths)} files ({total / 1e6:.2f} MB) to {out}")
