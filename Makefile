@@ -1,7 +1,8 @@
 # Two commands do everything on a fresh machine with Python 3.11-3.13 and make:
 #   make reproduce   execute every notebook in place, write results/claims, REPRODUCTION.md, build/
 #   make test        pytest on tests/ and pytest --nbval on notebooks/ (one pytest run)
-# Both create .venv from the pinned requirements.txt if it is absent.
+# Both create .venv from the pinned requirements.txt (and the pinned [cluster] extra of
+# pyproject.toml, Dask) if it is absent.
 # Another interpreter: make test PYTHON=python3.13 VENV=.venv-3.13
 PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV   ?= .venv
@@ -17,7 +18,7 @@ $(STAMP): requirements.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -r requirements.txt
-	$(BIN)/python -m pip install --quiet --no-deps -e .
+	$(BIN)/python -m pip install --quiet -e '.[cluster]'
 	touch $(STAMP)
 
 # notebooks/<name>.md (MyST text, the form to review and edit) <-> notebooks/<name>.ipynb

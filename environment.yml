@@ -1,4 +1,5 @@
-# conda / Binder environment with the same pins as requirements.txt (a test keeps them equal).
+# conda / Binder environment with the same pins as requirements.txt plus pyproject.toml's
+# [cluster] extra (Dask), so notebook 08 runs on a LocalCluster (a test keeps them equal).
 name: bumplib
 channels:
   - conda-forge
@@ -18,5 +19,7 @@ dependencies:
   - ipykernel=6.30.1
   - jupytext=1.19.8
   - ruff=0.17.7
+  - dask=2026.8.0
+  - distributed=2026.8.0
   - pip:
       - -e .

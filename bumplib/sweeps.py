@@ -33,23 +33,27 @@ Examples::
 
 (``bl.sweeps`` is this module; ``bl.sweep`` is its :func:`sweep` function.)
 
-Running a sweep on a Dask cluster (optional; Dask is not a dependency of bumplib): split the
-cases into pieces and map :func:`sweep` over them, e.g.::
+Running a sweep on a Dask cluster (optional: ``pip install -e .[cluster]`` installs
+``dask[distributed]``; bumplib works without it): pass a client, and the same call runs in
+pieces as Dask tasks and returns the same table (:mod:`bumplib.cluster`)::
 
-    from dask.distributed import Client
-    client = Client("scheduler-address:8786")        # or Client() for a local cluster
-    pieces = [cases.iloc[i:i + 2000] for i in range(0, len(cases), 2000)]
-    futures = client.map(lambda c: bl.sweep(model_factory(), c, t_end=10.0, left=...,
-                                            right=..., outputs=[...], reducer="peak",
-                                            workers=1),
-                         pieces)
-    result = pd.concat(client.gather(futures), ignore_index=True)
+    from dask.distributed import Client, LocalCluster
+    client = Client(LocalCluster(n_workers=2, threads_per_worker=1))   # this machine
+    # client = Client("tcp://scheduler-host:8786")   # a real cluster: its scheduler address
+    res = bl.sweep(car, cases, outputs=["Z_ddot"], t_end=10.0, left=prof["left"],
+                   right=prof["right"], client=client, progress=True)  # Dask's progress bar
 
-Build the model and the profiles *inside* the mapped function (``model_factory``): profiles
-hold lambdas, which do not pickle.  ``workers=1`` leaves the parallelism to Dask.
+The model is sent once to each worker and its scan plans are built and cached there, once
+per worker; the road profiles travel with each task (Dask's cloudpickle sends their
+lambdas).  To build the model on the workers instead (parameters read there, or a model
+that does not pickle), map a function of your own that builds it behind a per-process cache
+(``functools.cache``) and calls ``bl.sweep(model, piece, ..., workers=1)`` — one process per
+worker thread is Dask's job then, not the sweep's.
 """
 from __future__ import annotations
 
+import contextlib
+import threading
 import time
 import warnings
 from typing import Mapping, Sequence
@@ -79,7 +83,8 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
           profile: Profile | None = None, road: pd.DataFrame | None = None,
           x0=None, x_start: float = 0.0, lead_time: float = 0.0,
           chunk: int | None = None, workers: int | None = None,
-          progress: bool | None = None, check_tyres: bool = True) -> pd.DataFrame:
+          progress: bool | None = None, check_tyres: bool = True, client=None,
+          piece: int | None = None) -> pd.DataFrame:
     """Simulate many cases of one model and reduce each run to a few numbers.
 
     Parameters
@@ -118,13 +123,18 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
         space-separated, "" if none), with one :class:`~bumplib.WheelLiftWarning`
         for the sweep when any case lifts a wheel: the linear result is not physical there.
         It costs one more output column per wheel; ``False`` skips it.
+    client : a ``dask.distributed.Client``: run the sweep as Dask tasks on its workers
+        (:mod:`bumplib.cluster`; needs ``pip install -e .[cluster]``), ``piece`` cases per
+        task (default: about four tasks per worker thread, whole chunks).  Same result;
+        ``progress=True`` shows Dask's progress bar; a failing case raises
+        :class:`bumplib.cluster.CaseError` naming it.
 
     Returns
     -------
     DataFrame, one row per case: the case's columns, then ``<output>_<reducer>`` columns.
 
-    Large studies: see the module docstring for running pieces of ``cases`` on a Dask
-    cluster.
+    Large studies: ``client=`` (above; the module docstring says how to point it at a
+    real cluster and what happens to the model).
     """
     df = _cases_frame(cases)
     n_steps = step_count(t_end, dt)
@@ -148,12 +158,24 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
         raise ValueError("road= is one fixed road; cases cannot also set speed/scales")
     if x0 is not None:
         x0 = initial_state(model, x0)
-    if param_cols:                 # every parameter set checked before any work
+    checked = getattr(_PIECE, "checked", False)    # a piece of a sweep checked already
+    if param_cols and not checked:   # every parameter set checked before any work
         check_stack(model_stack(model, df[param_cols], outputs=[]), dt)
-    else:
+    elif not checked:
         check_time_step(model, dt)
     chunk = int(chunk or (32 if param_cols else 64))
     tyres = dict(model.tyre_forces) if check_tyres and model.gravity is not None else {}
+    if client is not None:         # the same sweep, in pieces, as Dask tasks
+        from .cluster import sweep_on_client
+
+        kwargs = dict(outputs=outputs, reducer=reducer, t_end=t_end, dt=dt, left=left,
+                      right=right, profile=profile, road=road, x0=x0, x_start=x_start,
+                      lead_time=lead_time, chunk=chunk, check_tyres=check_tyres)
+        res = sweep_on_client(client, model, df, kwargs, chunk=chunk, piece=piece,
+                              progress=progress)
+        if tyres:
+            _warn_wheel_lift(model, res, len(df))
+        return res
     columns = outputs + [o for o in tyres.values() if o not in outputs]
     job = _Job(model=model, cases=df, outputs=outputs, columns=columns, tyres=tyres,
                reducers=reducers, t_end=t_end, dt=dt, n_steps=n_steps, left=left,
@@ -185,9 +207,25 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
     finally:
         bar.close()
     res = pd.concat(parts, ignore_index=True)
-    if tyres:
+    if tyres and not checked:
         _warn_wheel_lift(model, res, len(df))
     return res
+
+
+_PIECE = threading.local()
+
+
+@contextlib.contextmanager
+def checked_piece():
+    """Sweeps in this thread run pieces of a sweep that was checked as a whole (a Dask
+    task, :mod:`bumplib.cluster`): no checks or warnings of their own — the caller gave
+    them once.  (Per thread: ``warnings.catch_warnings`` is not thread-safe.)"""
+    before = getattr(_PIECE, "checked", False)
+    _PIECE.checked = True
+    try:
+        yield
+    finally:
+        _PIECE.checked = before
 
 
 def _cases_frame(cases) -> pd.DataFrame:

@@ -81,12 +81,16 @@ def test_params_files_have_source_and_comments():
 
 
 def test_environment_yml_pins_equal_requirements():
+    """environment.yml pins exactly requirements.txt plus pyproject's [cluster] extra."""
+    import tomllib
     req = {}
-    for line in (ROOT / "requirements.txt").read_text().splitlines():
+    extra = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"][
+        "optional-dependencies"]["cluster"]
+    for line in (ROOT / "requirements.txt").read_text().splitlines() + extra:
         line = line.split("#")[0].strip()
         if line:
             name, ver = line.split("==")
-            req[name.lower()] = ver
+            req[re.sub(r"\[.*\]", "", name).lower()] = ver
     env = {}
     for line in (ROOT / "environment.yml").read_text().splitlines():
         m = re.match(r"\s*-\s*([A-Za-z0-9_.-]+)=([0-9][^\s#]*)\s*$", line)
