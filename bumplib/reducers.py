@@ -4,6 +4,12 @@ A reducer takes ``y`` (B, N+1) — B runs of one column — and ``t`` (N+1,) and
 :data:`REDUCERS` names the built-in ones, which :func:`bumplib.sweep` accepts by name;
 :func:`reducer_functions` resolves a name, a function, a list or a dict of them, and
 :func:`reduce_columns` applies them to every column of a batch, checking what each returns.
+
+The built-ins ``peak``, ``max``, ``min``, ``rms`` and every :func:`die_out_time` also say how
+to finish from the statistics of :func:`bumplib.quiet.reduce_rows` (their ``from_stats``:
+the statistics they need and a function of them), so a road sweep that asks only for these
+skips the quiet blocks that cannot change them.  A function of your own gets the whole
+time series.
 """
 from __future__ import annotations
 
@@ -22,6 +28,27 @@ def _rms(y, t):
     return np.sqrt(np.mean(y ** 2, axis=1))
 
 
+def _max(y, t):
+    return y.max(axis=1)
+
+
+def _min(y, t):
+    return y.min(axis=1)
+
+
+def _last_time(last, t):
+    """t[last] per run (float), NaN where ``last`` is −1 (never)."""
+    out = t[np.maximum(last, 0)].astype(float)
+    out[last < 0] = np.nan
+    return out
+
+
+_peak.from_stats = (("peak",), lambda s, t: s["peak"])
+_max.from_stats = (("max",), lambda s, t: s["max"])
+_min.from_stats = (("min",), lambda s, t: s["min"])
+_rms.from_stats = (("sumsq",), lambda s, t: np.sqrt(s["sumsq"] / t.size))
+
+
 def die_out_time(fraction: float = 0.05) -> Callable:
     """Reducer: the last time (s) |y| exceeds ``fraction`` of its peak (NaN if never)."""
     def reduce(y, t):
@@ -32,6 +59,8 @@ def die_out_time(fraction: float = 0.05) -> Callable:
         out[~over.any(axis=1)] = np.nan
         return out
     reduce.__name__ = f"die_out_{fraction:g}"
+    key = ("over", float(fraction))
+    reduce.from_stats = (("peak", key), lambda s, t: _last_time(s[key], t))
     return reduce
 
 
@@ -45,8 +74,8 @@ def _a_w(weighting):
 
 REDUCERS = {
     "peak": _peak,                                  # max |y| over the run
-    "max": lambda y, t: y.max(axis=1),
-    "min": lambda y, t: y.min(axis=1),
+    "max": _max,
+    "min": _min,
     "rms": _rms,                                    # unweighted rms over the run
     "die_out": die_out_time(0.05),                  # last time |y| > 5 % of its peak (s)
     "a_w": _a_w("Wk"),                              # ISO 2631-1 Wk-weighted rms (m/s²)

@@ -242,14 +242,48 @@ def _scan_rows(plan: ScanPlan, road: GridRoad, z0=None, out=None, consume=None,
     N+1, p) view, each column contiguous).  Without ``consume``, the result is a (B, N+1,
     p) view of a (p, B, nb, L) array (``out`` to reuse one).
     """
+    B, N1, m = road.shape
+    L, p = plan.L, plan.p
+    nb = -(-N1 // L)
+    state = rows_state(plan, road, z0)
+    cb = state.C.reshape(B * nb, -1)
+    if consume is None:
+        Y = out if out is not None and out.shape == (p, B, nb, L) else np.empty((p, B, nb, L))
+    group = max(1, min(B, int(cache_bytes // (8 * p * nb * L))))
+    for b0 in range(0, B, group):
+        b1 = min(B, b0 + group)
+        Yg = Y[:, b0:b1] if consume is None else _scratch("Yg", (p, b1 - b0, nb, L))
+        Yt = Yg.reshape(p, (b1 - b0) * nb, L)
+        for q in range(p):
+            np.matmul(cb[b0 * nb:b1 * nb], plan.P_out[q], out=Yt[q])
+        add_road_terms(Yt, lambda b, k, b0=b0: (b - b0) * nb + k, plan, state, b0, b1)
+        if consume is not None:
+            consume(b0, b1, np.moveaxis(Yg.reshape(p, b1 - b0, nb * L)[:, :, :N1], 0, 2))
+    if consume is None:
+        return np.moveaxis(Y.reshape(p, B, nb * L)[:, :, :N1], 0, 2)
+    return None
+
+
+class RowsState:
+    """The carries of a batch of roads held as block rows, and the sparse terms that the
+    outputs of the blocks still need (:func:`rows_state`, :func:`add_road_terms`)."""
+
+    def __init__(self, **kw):
+        self.__dict__.update(kw)
+
+
+def rows_state(plan: ScanPlan, road: GridRoad, z0=None) -> RowsState:
+    """Carries ``C`` (B, nb, ns) — the state at every block start, c_k+1 = Φ^L c_k + W_k —
+    of B roads held as :class:`BlockRows`, with the kicks (between grid points) inside
+    stored blocks (``hits``) and outside them (``misses``) and the ṙ terms (``rdot``)."""
     rows = road.rows
     B, N1, m = road.shape
-    L, p, ns = plan.L, plan.p, plan.ns
+    L, ns = plan.L, plan.ns
     nb = -(-N1 // L)
     if z0 is None:
         z0 = -(road.s0 @ plan.G2[0].T)
     z0 = np.broadcast_to(np.asarray(z0, float), (B, ns))
-    Tout, Tcar = plan.rows_T
+    Tcar = plan.rows_T[1]
     # 1. what each stored block and each kick adds to the carry, then all carries
     W = _scratch("W", (B, nb, ns), zero=True)
     for j in range(m):
@@ -269,62 +303,57 @@ def _scan_rows(plan: ScanPlan, road: GridRoad, z0=None, out=None, consume=None,
             miss = ~hit
             misses = (eb[miss], ek[miss], dY[miss])
     rdot = _rows_rdot_terms(plan, road) if np.any(plan.Dd) else None
-    C = _scratch("C", (B, nb, ns))        # c_k at each block start: c_k+1 = Φ^L c_k + W_k
+    C = _scratch("C", (B, nb, ns))
     tmp = _scratch("tmp", (B, ns))
     FLt = np.ascontiguousarray(plan.PhiL0.T)
     C[:, 0] = z0
     for k in range(nb - 1):
         np.matmul(C[:, k], FLt, out=tmp)
         np.add(tmp, W[:, k], out=C[:, k + 1])
-    cb = C.reshape(B * nb, ns)
-    # 2. outputs, a cache-sized group of roads at a time
-    if consume is None:
-        Y = out if out is not None and out.shape == (p, B, nb, L) else np.empty((p, B, nb, L))
-    group = max(1, min(B, int(cache_bytes // (8 * p * nb * L))))
-    for b0 in range(0, B, group):
-        b1 = min(B, b0 + group)
-        Yg = Y[:, b0:b1] if consume is None else _scratch("Yg", (p, b1 - b0, nb, L))
-        for q in range(p):
-            np.matmul(cb[b0 * nb:b1 * nb], plan.P_out[q], out=Yg[q].reshape(-1, L))
-        for j in range(m):
-            a, b = rows.bounds[j], rows.bounds[j + 1]
-            r0, r1 = a + np.searchsorted(rows.road[a:b], [b0, b1])
-            if r0 == r1:
-                continue
-            prod = np.matmul(rows.X[r0:r1], Tout[j], out=_scratch("prod", (r1 - r0, p * L)))
-            if hits is not None:
-                h0, h1 = np.searchsorted(hits[0], [r0, r1])
-                if h0 < h1:
-                    hr = hits[0][h0:h1] - r0
-                    dY = hits[2][hits[1][h0:h1]]
-                    if np.any(hr[1:] == hr[:-1]):      # several kicks in one row
-                        np.add.at(prod, hr, dY)
-                    else:
-                        prod[hr] += dY
-            bb, kb = rows.road[r0:r1] - b0, rows.block[r0:r1]
-            Yg[:, bb, kb] += prod.reshape(-1, p, L).transpose(1, 0, 2)
-            if rdot is not None:    # ṙ by central differences across the block edges
-                half = plan.half_T[0, j][:, None]                        # (p, 1)
-                X = rows.X[r0:r1]
-                nxt, prv = kb >= 1, kb < nb - 1
-                Yg[:, bb[nxt], kb[nxt] - 1, L - 1] += half * X[nxt, 0]
-                Yg[:, bb[prv], kb[prv] + 1, 0] -= half * X[prv, L - 1]
-        if misses is not None:
-            sel = (misses[0] >= b0) & (misses[0] < b1)
-            if sel.any():
-                for q in range(p):
-                    np.add.at(Yg[q], (misses[0][sel] - b0, misses[1][sel]),
-                              misses[2][sel][:, q * L:(q + 1) * L])
-        if rdot is not None:        # the ends, kinks and steps (GridRoad.rdot_terms)
-            rb, rk, val = rdot
-            sel = (rb >= b0) & (rb < b1)
-            flat = Yg.reshape(p, b1 - b0, nb * L)
-            np.add.at(flat, (slice(None), rb[sel] - b0, rk[sel]), val[sel].T)
-        if consume is not None:
-            consume(b0, b1, np.moveaxis(Yg.reshape(p, b1 - b0, nb * L)[:, :, :N1], 0, 2))
-    if consume is None:
-        return np.moveaxis(Y.reshape(p, B, nb * L)[:, :, :N1], 0, 2)
-    return None
+    return RowsState(C=C, hits=hits, misses=misses, rdot=rdot, rows=rows, nb=nb)
+
+
+def add_road_terms(Yt, at, plan: ScanPlan, state: RowsState, b0: int, b1: int) -> None:
+    """Add to block outputs ``Yt`` (p, S, L), which hold the free response of their carries,
+    what the road adds in the blocks of roads b0 … b1−1: the stored rows' products, the
+    kicks and the ṙ terms.  ``at(b, k)``: the index in S of block k of road b (every block
+    these terms touch must be in S)."""
+    rows, hits, misses, rdot = state.rows, state.hits, state.misses, state.rdot
+    L, p, nb = plan.L, plan.p, state.nb
+    Tout = plan.rows_T[0]
+    for j in range(plan.m):
+        a, b = rows.bounds[j], rows.bounds[j + 1]
+        r0, r1 = a + np.searchsorted(rows.road[a:b], [b0, b1])
+        if r0 == r1:
+            continue
+        prod = np.matmul(rows.X[r0:r1], Tout[j], out=_scratch("prod", (r1 - r0, p * L)))
+        if hits is not None:
+            h0, h1 = np.searchsorted(hits[0], [r0, r1])
+            if h0 < h1:
+                hr = hits[0][h0:h1] - r0
+                dY = hits[2][hits[1][h0:h1]]
+                if np.any(hr[1:] == hr[:-1]):      # several kicks in one row
+                    np.add.at(prod, hr, dY)
+                else:
+                    prod[hr] += dY
+        bb, kb = rows.road[r0:r1], rows.block[r0:r1]
+        Yt[:, at(bb, kb)] += prod.reshape(-1, p, L).transpose(1, 0, 2)
+        if rdot is not None:    # ṙ by central differences across the block edges
+            half = plan.half_T[0, j][:, None]                        # (p, 1)
+            X = rows.X[r0:r1]
+            nxt, prv = kb >= 1, kb < nb - 1
+            Yt[:, at(bb[nxt], kb[nxt] - 1), L - 1] += half * X[nxt, 0]
+            Yt[:, at(bb[prv], kb[prv] + 1), 0] -= half * X[prv, L - 1]
+    if misses is not None:
+        sel = (misses[0] >= b0) & (misses[0] < b1)
+        if sel.any():
+            i = at(misses[0][sel], misses[1][sel])
+            for q in range(p):
+                np.add.at(Yt[q], i, misses[2][sel][:, q * L:(q + 1) * L])
+    if rdot is not None:        # the ends, kinks and steps (GridRoad.rdot_terms)
+        rb, rk, val = rdot
+        sel = (rb >= b0) & (rb < b1)
+        np.add.at(Yt, (slice(None), at(rb[sel], rk[sel] // L), rk[sel] % L), val[sel].T)
 
 
 def _rows_rdot_terms(plan: ScanPlan, road: GridRoad):
@@ -474,4 +503,5 @@ def _scratch(name: str, shape, zero: bool = False) -> np.ndarray:
     return a
 
 
-__all__ = ["linear_scan", "recursion", "scan_outputs", "shifted_state"]
+__all__ = ["RowsState", "add_road_terms", "linear_scan", "recursion", "rows_state",
+           "scan_outputs", "shifted_state"]

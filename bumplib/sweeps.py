@@ -61,6 +61,7 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
+from . import quiet as quiet_blocks
 from .blas import blas_threads
 from .discretisation import requested_columns
 from .grid_road import grid_road
@@ -270,6 +271,10 @@ def _run_chunk(job: _Job, i0: int, i1: int) -> pd.DataFrame:
     if job.param_cols:
         Y, static = _chunk_params(job, cases)
     elif job.grid is None and job.reducers:      # reduce each cache-sized group of roads
+        if all(hasattr(fn, "from_stats") for fn in job.reducers.values()):
+            stats = _chunk_roads(job, cases, quiet=True)   # skipping quiet blocks
+            if stats is not None:
+                return _quiet_frame(job, cases, stats, static, t)
         groups = []
 
         def consume(b0, b1, y):
@@ -322,10 +327,13 @@ def _road_args(job, cases):
                 right_scale=col("right_scale", 1.0) * both)
 
 
-def _chunk_roads(job, cases, consume=None):
+def _chunk_roads(job, cases, consume=None, quiet=False):
+    """Time series (B, N+1, columns) of a chunk of roads, or ``consume`` them a few roads
+    at a time; ``quiet``: the reduced statistics of :func:`bumplib.quiet.reduce_rows`
+    instead, when it applies to this chunk (else None)."""
     if job.grid is not None:       # one fixed road for every case: nothing to batch
         Y = simulate_roads(job.model, job.grid, job.columns, job.x0)
-        return np.repeat(Y, len(cases), 0)
+        return None if quiet else np.repeat(Y, len(cases), 0)
     args = _road_args(job, cases)
     if np.isnan(args["speed"]).any():
         raise ValueError("cases need a 'speed' column (m/s) to drive the road layout, or "
@@ -335,9 +343,39 @@ def _chunk_roads(job, cases, consume=None):
                       dt=job.dt, x_start=job.x_start, lead_time=job.lead_time, block=plan.L,
                       **args)
     z0 = shifted_state(plan, road, job.x0, len(job.model.coordinates))
+    if quiet:
+        if not quiet_blocks.applies(plan, road):
+            return None
+        return quiet_blocks.reduce_rows(plan, road, _stat_wants(job), z0)
     if consume is not None:
         return scan_outputs(plan, road, z0, consume=consume)
     return scan_outputs(plan, road, z0)
+
+
+def _stat_wants(job):
+    """What :func:`bumplib.quiet.reduce_rows` computes per column: the statistics every
+    reducer needs on the outputs, the minimum on the tyre forces."""
+    wants = []
+    for name in job.columns:
+        w = set()
+        if name in job.outputs:
+            for fn in job.reducers.values():
+                w.update(fn.from_stats[0])
+        if name in job.tyres.values():
+            w.add("min")
+        wants.append(tuple(w))
+    return wants
+
+
+def _quiet_frame(job, cases, stats, static, t):
+    """The chunk's rows from the statistics of :func:`bumplib.quiet.reduce_rows`."""
+    metrics = {}
+    for name in job.outputs:
+        s = stats[job.columns.index(name)]
+        for rname, fn in job.reducers.items():
+            metrics[f"{name}_{rname}"] = fn.from_stats[1](s, t)
+    minima = {w: stats[job.columns.index(o)]["min"] for w, o in job.tyres.items()}
+    return _frame(job, cases, metrics, minima, static, t)
 
 
 def _chunk_params(job, cases):

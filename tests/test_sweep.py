@@ -303,8 +303,9 @@ def test_sweep_speeds_and_parameters_together(qc):
 
 
 def test_sweep_in_pieces_as_the_dask_recipe_equals_one_sweep():
-    """The module docstring's recipe for a cluster, with the built-in map standing in
-    for client.map: pieces built from a factory inside the mapped function, then concat."""
+    """The module docstring's way to build the model on the workers, with the built-in
+    map standing in for client.map: a function that builds model and profiles and sweeps
+    one piece with workers=1; the pieces, concatenated, equal one sweep."""
     from bumplib.papers import viet_dung_2025 as vd
     cases = bl.sweeps.grid(speed=bl.kmh(np.array([20.0, 25.0, 30.0])), scale=[0.5, 1.0])
 
