@@ -63,7 +63,10 @@ class Envelope:
 
 def modal_envelope(plan: ScanPlan):
     """The :class:`Envelope` of a one-model plan, or None where it does not apply
-    (|λ| > 1, or eigenvector condition number > :data:`COND_LIMIT`; see the module doc)."""
+    (|λ| > 1, or eigenvector condition number > :data:`COND_LIMIT`; see the module doc).
+
+    A real Φ has its complex modes in conjugate pairs, whose |ξ| and |(C V)_q| are equal:
+    one mode of each pair is kept, with twice the weight."""
     cached = getattr(plan, "_envelope", False)
     if cached is not False:
         return cached
@@ -73,7 +76,12 @@ def modal_envelope(plan: ScanPlan):
         V = V / np.linalg.norm(V, axis=0)
         cond = np.linalg.cond(V)
         if np.isfinite(cond) and cond <= COND_LIMIT:
-            env = Envelope(np.linalg.inv(V), np.abs(plan.Cy[0] @ V))
+            keep = lam.imag >= 0
+            weight = np.where(lam.imag > 0, 2.0, 1.0)[keep]
+            # the pairs' partners must be there (numpy returns exact conjugates)
+            if np.count_nonzero(lam.imag > 0) == np.count_nonzero(lam.imag < 0):
+                env = Envelope(np.linalg.inv(V)[keep], np.abs(plan.Cy[0] @ V[:, keep]) *
+                               weight)
     plan._envelope = env
     return env
 

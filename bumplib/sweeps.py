@@ -107,7 +107,7 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
         (one row per case and time step; large).
     t_end, dt : s.  road : a knots DataFrame used for every case instead of a layout.
     x0 : initial [q, q̇] (2n,), default rest.  x_start, lead_time : as in ``wheel_inputs``.
-    chunk : cases simulated together; default 64 roads or 32 parameter sets.  Memory
+    chunk : cases simulated together; default 128 roads or 32 parameter sets.  Memory
         holds the road samples of one chunk near its bumps and, for parameter sets or
         ``reducer=None``, chunk × (N+1) × len(outputs) floats of time series (road
         sweeps with reducers reduce a few roads at a time, inside the CPU cache).
@@ -164,7 +164,7 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
         check_stack(model_stack(model, df[param_cols], outputs=[]), dt)
     elif not checked:
         check_time_step(model, dt)
-    chunk = int(chunk or (32 if param_cols else 64))
+    chunk = int(chunk or (32 if param_cols else 128))
     tyres = dict(model.tyre_forces) if check_tyres and model.gravity is not None else {}
     if client is not None:         # the same sweep, in pieces, as Dask tasks
         from .cluster import sweep_on_client
