@@ -1,6 +1,8 @@
-"""Benchmark of bumplib's simulator (issue 5): prints one line per target, exits 1 if missed.
+"""Benchmark of bumplib's simulator (issues 5, 22): one line per target, exits 1 if missed.
 
-Run:  make benchmark   (or .venv/bin/python benchmarks/simulate.py; about 10 s on 2 cores)
+Run:  make benchmark   (or .venv/bin/python benchmarks/simulate.py; about a minute on 2
+cores).  Every comparison is measured side by side in this one run and printed as a ratio;
+the machine's load (os.getloadavg) is printed at the start and the end.
 
 Workload (issue 5): the Viet Dung 2025 8-DoF car + seat (Tab. 1), four half-sine bumps per
 side (Eqs (9)-(10): 0.10 m left, 0.15 m right, 2 m long, staggered), 10 s at dt = 1 ms.
@@ -15,15 +17,22 @@ Definitions used below
 * single simulation: ``bl.simulate(model, knots, t_end=10, outputs=[Z_ddot, Z_a_ddot])``
   (the public DataFrame path, incl. the tyre-lift check) vs ``scipy.integrate.solve_ivp``
   RK45, rtol = 1e-8 (default atol), on the same piecewise-linear road (knots), with
-  accelerations from its states; both timed as the best of several runs.  Errors are
-  max |a − a_ref| / max |a_ref| against ``scipy.signal.lsim``
-  (an independent first-order-hold implementation, exact for this road).
+  accelerations from its states, and vs ``scipy.signal.lsim`` (first-order hold on the
+  grid, all states); all timed as the best of several runs.  Errors are
+  max |a − a_ref| / max |a_ref| against lsim (an independent first-order-hold
+  implementation, exact for this road).
 * batches: ``bl.sweep(...)`` including building the road inputs from the profiles, with
   the outputs of the issue's workload only (``check_tyres=False``); one info line gives the
   rate with the default wheel-lift check (four tyre-force columns more), one the time spent
   building the road inputs alone (``road_batch``, chunks of 64 as in the sweep).
+  Each batch is also run as a plain loop of ``bl.simulate`` (per case: ``wheel_inputs``
+  and ``bl.simulate`` for roads, ``build`` and ``bl.simulate`` for parameter sets, then the
+  peak), on the first 100 cases; the ratio is per case.
 * cold start: a fresh interpreter running ``import bumplib`` and building every model in
   ``bumplib.models.available()`` from its parameter file.
+* the 10⁵-case study: ``bumplib.bump_map.design_study()`` (notebook 08): five vehicles ×
+  four shapes × 10 lengths × 10 heights × 50 speeds, 4 s each with the wheel-lift check,
+  on all cores, building the vehicles included; its peak RSS.
 
 Timings are noisy on a shared machine; the numbers are medians/best of a few runs.
 """
@@ -55,7 +64,8 @@ from bumplib.workers import available_cores  # noqa: E402
 T_END, DT = 10.0, 1e-3
 OUTPUTS = ["Z_ddot", "Z_a_ddot"]
 TARGETS = {"single_ratio": 100.0, "roads_fraction": 0.5, "params_sims_s": 2000.0,
-           "cold_start_s": 3.0}
+           "cold_start_s": 3.0, "study_s": 30.0}
+LOOP_CASES = 100     # cases of each batch also run through a plain loop of bl.simulate
 RESULTS = []
 
 
@@ -142,8 +152,12 @@ def single(model, left, right):
     on_grid = np.allclose(tkn, tk) if tkn.size == tk.size else False
     u_grid = Knots(tkn, vkn).right(tk)[0]
     ns = A.shape[0]
-    _, _, X_ref = signal.lsim((A, B, np.eye(ns), np.zeros((ns, B.shape[1]))), u_grid, tk,
-                              X0=x0, interp=True)
+    sys_ss = (A, B, np.eye(ns), np.zeros((ns, B.shape[1])))
+    t_lsim = np.inf
+    for _ in range(3):                      # best of 3
+        t0 = time.perf_counter()
+        _, _, X_ref = signal.lsim(sys_ss, u_grid, tk, X0=x0, interp=True)
+        t_lsim = min(t_lsim, time.perf_counter() - t0)
     a_ref = accelerations(model, X_ref, knots, tk)
     a_rk = accelerations(model, sol.y.T, knots, tk)
     warnings.simplefilter("ignore", bl.WheelLiftWarning)
@@ -159,6 +173,8 @@ def single(model, left, right):
            f"median {med * 1e3:.2f} ms")
     report("single: speed-up over RK45", f"{ratio:.0f}x", f">= {TARGETS['single_ratio']:.0f}x",
            ratio >= TARGETS["single_ratio"], "", f"(median/median about {t_rk / med:.0f}x)")
+    report("single: scipy.signal.lsim time (best of 3)", f"{t_lsim * 1e3:.1f}", None, None,
+           "ms", f"bl.simulate is {t_lsim / best:.0f}x faster (lsim: all {ns} states)")
     note = "" if on_grid else "(reference lsim samples the knots on the grid)"
     report("single: accel error ours vs RK45", f"{e_ours:.1e}", "<= RK45's", e_ours <= e_rk,
            "rel", f"RK45 {e_rk:.1e} {note}")
@@ -225,6 +241,25 @@ def batch_roads(model, left, right, peak_sims):
     report("roads x1000: building the road inputs alone", f"{per_run * 1e6:.0f}", None, None,
            "us/run", f"({per_run / one:.0%} of the 1-process time, {one * 1e6:.0f} us/run; "
            "the rest is the scan and the reduction)")
+    sides = {name: side for name, (_, side) in model.input_positions.items()}
+    left_cols = [c for c in model.inputs if sides[c] == "left"]
+    right_cols = [c for c in model.inputs if sides[c] == "right"]
+
+    def loop():                             # the same cases, one bl.simulate each
+        out = []
+        for row in cases.iloc[:LOOP_CASES].itertuples():
+            knots = bl.roads.wheel_inputs(model, left, right, speed=row.speed, t_end=T_END,
+                                          dt=DT)
+            knots[left_cols] *= row.left_scale          # heights scale the road inputs
+            knots[right_cols] *= row.right_scale
+            res = bl.simulate(model, knots, t_end=T_END, dt=DT, outputs=OUTPUTS,
+                              check_tyres=False)
+            out.append(res.abs().max().to_numpy())
+        return np.array(out)
+    per_loop = min(timed(loop) for _ in range(2)) / LOOP_CASES
+    report("roads x1000: vs a plain loop of bl.simulate", f"{per_loop * rates['1 process']:.0f}x",
+           None, None, "", f"(loop {per_loop * 1e3:.2f} ms/case incl. wheel_inputs, on "
+           f"{LOOP_CASES} cases; sweep in one process)")
     warnings.simplefilter("ignore", bl.WheelLiftWarning)
     kw["check_tyres"] = True
     best = min(timed(lambda: bl.sweep(model, cases, **kw)) for _ in range(2))
@@ -246,6 +281,16 @@ def batch_params(model, knots, peak_sims):
     best = max(rates.values())
     report("params x1000: sims/s", f"{best:.0f}", f">= {TARGETS['params_sims_s']:.0f}",
            best >= TARGETS["params_sims_s"], "sims/s", f"{best / peak_sims:.0%} of peak")
+    build = bl.models.viet_dung_2025.build
+
+    def loop():                             # the same sets, one build + bl.simulate each
+        for row in cases.iloc[:LOOP_CASES].itertuples(index=False):
+            car = build(p0.replace(**row._asdict()))
+            bl.simulate(car, knots, t_end=T_END, dt=DT, outputs=OUTPUTS, check_tyres=False)
+    per_loop = min(timed(loop) for _ in range(2)) / LOOP_CASES
+    report("params x1000: vs a plain loop of bl.simulate", f"{per_loop * rates['1 process']:.0f}x",
+           None, None, "", f"(loop {per_loop * 1e3:.2f} ms/case incl. building the model, on "
+           f"{LOOP_CASES} sets; sweep in one process)")
 
 
 def cold_start():
@@ -283,8 +328,40 @@ def cold_start():
            f"<= {TARGETS['cold_start_s']:.0f} s", info["total"] <= TARGETS["cold_start_s"], "s")
 
 
+def study():
+    """The 10⁵-case bump-design map of notebook 08, in a fresh process (all cores)."""
+    code = textwrap.dedent("""
+        import json, resource, time, warnings
+        t0 = time.perf_counter()
+        from bumplib.bump_map import design_study
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            res = design_study()
+        rss = max(resource.getrusage(w).ru_maxrss for w in
+                  (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN)) / 1024
+        print(json.dumps({"n": len(res), "s": time.perf_counter() - t0, "rss": rss}))
+    """)
+    import json
+
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         cwd=ROOT, timeout=600)
+    if out.returncode != 0:
+        report("10^5-case study", "failed", None, False, "", out.stderr.strip()[-200:])
+        return
+    info = json.loads(out.stdout.strip().splitlines()[-1])
+    report(f"study: {info['n']} cases (notebook 08), all cores", f"{info['s']:.1f}",
+           f"<= {TARGETS['study_s']:.0f} s", info["s"] <= TARGETS["study_s"], "s",
+           f"{info['n'] / info['s']:.0f} cases/s incl. import and building 5 vehicles; "
+           f"peak RSS {info['rss']:.0f} MB")
+
+
+def load():
+    return " ".join(f"{v:.2f}" for v in os.getloadavg())
+
+
 def main():
     t_start = time.perf_counter()
+    print(f"load average (1, 5, 15 min) at the start: {load()}")
     model, left, right, label = workload()
     ns = 2 * len(model.coordinates)
     n_steps = int(round(T_END / DT))
@@ -304,6 +381,8 @@ def main():
            "the metrics, a 64-run chunk of road samples near the bumps and the outputs of "
            "a few runs at a time)")
     cold_start()
+    study()
+    print(f"load average (1, 5, 15 min) at the end: {load()}")
     missed = [n for n, ok in RESULTS if ok is False]
     print(f"total benchmark time {time.perf_counter() - t_start:.0f} s; "
           f"{'all targets met' if not missed else 'MISSED: ' + ', '.join(missed)}")

@@ -105,6 +105,10 @@ PAPERS: dict[str, Paper] = {p.id: p for p in (
           "ISO 2631-1:1997, Mechanical vibration and shock — Evaluation of human exposure to "
           "whole-body vibration — Part 1: General requirements",
           "06_iso2631_comfort.ipynb"),
+    Paper("bump_map", "Sweeps at scale: a 10⁵-case bump-design map (worked example)",
+          "bumplib worked example (issue 22): bumplib.bump_map over the linear models of "
+          "bumplib.models; no published numbers",
+          "08_sweeps_at_scale.ipynb"),
 )}
 
 

@@ -36,6 +36,18 @@ def can_fork() -> bool:
             and threading.current_thread() is threading.main_thread())
 
 
+def peak_rss_mb() -> float | None:
+    """Largest resident memory (MB) of this process or of any child it waited for (the
+    sweep's forked workers); None where the OS does not say (no ``resource`` module)."""
+    try:
+        import resource
+    except ImportError:
+        return None
+    scale = 1024 * 1024 if sys.platform == "darwin" else 1024      # bytes on macOS, else kB
+    return max(resource.getrusage(who).ru_maxrss for who in
+               (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN)) / scale
+
+
 class Progress:
     """A one-line progress report on stderr, only once a run has taken ``after`` seconds."""
 
@@ -140,4 +152,4 @@ def _child(run, share, conn):
         conn.close()
 
 
-__all__ = ["Progress", "available_cores", "can_fork", "run_chunks"]
+__all__ = ["Progress", "available_cores", "can_fork", "peak_rss_mb", "run_chunks"]

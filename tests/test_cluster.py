@@ -103,6 +103,18 @@ def test_a_failing_case_reaches_the_caller_by_name(client, car, layout):
     assert info.value.index == 9 and info.value.case["speed"] == -3.0
 
 
+def test_bump_map_on_the_cluster_equals_the_local_map(client):
+    from bumplib import bump_map
+    cars = bump_map.vehicles(["quarter_car", "viet_dung_2025"])
+    kw = dict(shapes=["half-sine", "trapezoid"], heights=[0.05, 0.1], lengths=[1.0, 3.0],
+              speeds=[4.0, 8.0], t_end=3.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", bl.WheelLiftWarning)
+        local = bump_map.bump_map(cars, workers=1, **kw)
+        remote = bump_map.bump_map(cars, client=client, **kw)
+    equal(remote, local)
+
+
 def test_pieces_are_whole_chunks_about_four_per_thread():
     assert piece_size(100_000, 2, 64) == 12_544          # 196 chunks of 64
     assert piece_size(10, 8, 64) == 64                    # never below one chunk

@@ -182,3 +182,37 @@ def test_a_reducer_of_your_own_gets_the_whole_series(car, spy):
                    t_end=3.0, left=left, right=right, workers=1)
     assert spy == []
     assert (res.Z_ddot_p2p >= res.Z_ddot_peak).all()
+
+
+# --------------------------------------------------------------------------------------------
+# the bump-design map (bumplib.bump_map) built on the quiet sweep
+
+def test_bump_map_rows_are_the_sweeps_of_each_group():
+    from bumplib import bump_map
+    cars = bump_map.vehicles(["quarter_car", "singh_2023"])
+    kw = dict(heights=[0.05, 0.1], lengths=[0.8, 2.0], speeds=[4.0, 9.0], t_end=3.0)
+    with pytest.warns(bl.WheelLiftWarning, match="bump map: .* cases lift a wheel"):
+        res = bump_map.bump_map(cars, workers=2, **kw)
+    assert len(res) == 2 * 4 * 2 * 2 * 2 and list(res.columns) == [
+        "vehicle", "shape", "length_m", "height_m", "speed_m_s", "body_acc_peak",
+        "min_tyre_force_N", "wheels_lifting"]
+    one = res[(res.vehicle == "singh_2023") & (res["shape"] == "haversine")
+              & (res.length_m == 2.0) & (res.height_m == 0.05) & (res.speed_m_s == 9.0)]
+    prof = bl.roads.haversine(0.05, 2.0, x0=1.0)
+    knots = bl.roads.wheel_inputs(cars["singh_2023"], prof, prof, speed=9.0, t_end=3.0)
+    y = simulate_reference(cars["singh_2023"], knots, t_end=3.0, outputs=["z_ddot"],
+                           check_tyres=False).z_ddot
+    assert one.body_acc_peak.item() == pytest.approx(y.abs().max(), rel=RTOL)
+    with pytest.warns(bl.WheelLiftWarning):
+        serial = bump_map.bump_map(cars, workers=1, **kw)  # forked or not: the same rows
+    pd.testing.assert_frame_equal(serial, res)
+
+
+def test_bump_map_refuses_unknown_shapes_and_bad_grids():
+    from bumplib import bump_map
+    cars = bump_map.vehicles(["quarter_car"])
+    with pytest.raises(ValueError, match="unknown bump shape"):
+        bump_map.bump_map(cars, shapes=["speed hump"], heights=[0.1], lengths=[1.0],
+                          speeds=[5.0])
+    with pytest.raises(ValueError, match="heights must be positive"):
+        bump_map.bump_map(cars, heights=[-0.1], lengths=[1.0], speeds=[5.0])
