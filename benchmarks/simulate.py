@@ -293,6 +293,19 @@ def batch_params(model, knots, peak_sims):
            f"{LOOP_CASES} sets; sweep in one process)")
 
 
+def fresh_process(name, code, timeout):
+    """The JSON that ``code`` prints last, run in a fresh interpreter; None (and a missed
+    line) if it fails."""
+    import json
+
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         cwd=ROOT, timeout=timeout)
+    if out.returncode != 0:
+        report(name, "failed", None, False, "", out.stderr.strip()[-200:])
+        return None
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
 def cold_start():
     code = textwrap.dedent("""
         import time, json, warnings
@@ -311,14 +324,9 @@ def cold_start():
         print(json.dumps({"import": t_import, "models": per,
                           "total": time.perf_counter() - t0}))
     """)
-    import json
-
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         cwd=ROOT, timeout=120)
-    if out.returncode != 0:
-        report("cold start", "failed", None, False, "", out.stderr.strip()[-200:])
+    info = fresh_process("cold start", code, timeout=120)
+    if info is None:
         return
-    info = json.loads(out.stdout.strip().splitlines()[-1])
     report("cold start: import bumplib", f"{info['import']:.2f}", None, None, "s")
     for name, v in info["models"].items():
         shown = f"{v:.2f}" if isinstance(v, float) else "error"
@@ -331,24 +339,19 @@ def cold_start():
 def study():
     """The 10⁵-case bump-design map of notebook 08, in a fresh process (all cores)."""
     code = textwrap.dedent("""
-        import json, resource, time, warnings
+        import json, time, warnings
         t0 = time.perf_counter()
         from bumplib.bump_map import design_study
+        from bumplib.workers import peak_rss_mb
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             res = design_study()
-        rss = max(resource.getrusage(w).ru_maxrss for w in
-                  (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN)) / 1024
+        rss = peak_rss_mb()
         print(json.dumps({"n": len(res), "s": time.perf_counter() - t0, "rss": rss}))
     """)
-    import json
-
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         cwd=ROOT, timeout=600)
-    if out.returncode != 0:
-        report("10^5-case study", "failed", None, False, "", out.stderr.strip()[-200:])
+    info = fresh_process("10^5-case study", code, timeout=600)
+    if info is None:
         return
-    info = json.loads(out.stdout.strip().splitlines()[-1])
     report(f"study: {info['n']} cases (notebook 08), all cores", f"{info['s']:.1f}",
            f"<= {TARGETS['study_s']:.0f} s", info["s"] <= TARGETS["study_s"], "s",
            f"{info['n'] / info['s']:.0f} cases/s incl. import and building 5 vehicles; "
