@@ -6,9 +6,10 @@ helpers and the claims ledger.  SI units throughout (convert at the edges with `
 
 ``import bumplib as bl`` offers the stable set in ``__all__`` (the README's "Public API"
 lists it, one line each): ``bl.simulate``, ``bl.sweep`` and ``bl.sweeps.grid``, the models
-and papers, roads, comfort, lift-off, recordings, plotting, display and the ledger.  The
+and papers, roads, comfort, lift-off, recordings, plotting, display and the ledger, the
+bump-design map and the Dask helpers.  The
 other modules (the simulation engine — ``bumplib.simulation``, ``discretisation``,
-``knots``, ``grid_road``, ``scan_plan``, ``scan``, ``road_batch``, ``stacks``,
+``knots``, ``grid_road``, ``scan_plan``, ``scan``, ``quiet``, ``road_batch``, ``stacks``,
 ``reducers``, ``workers``, ``blas`` — and ``numeric``, ``params``, ``plausibility``,
 ``published``, ``registry``, ``files``) import as ``bumplib.<module>`` but are internal:
 their names may change between versions.
@@ -29,7 +30,7 @@ __version__ = "0.1.0"
 
 # imported on first use: matplotlib (plotting) and the readers are not needed to simulate
 _LAZY = ("plotting", "comfort", "measured", "recordings", "synthetic", "identify", "crossing",
-         "papers", "exercises", "explorer", "mechanics", "tryit")
+         "papers", "exercises", "explorer", "mechanics", "tryit", "bump_map", "cluster")
 
 
 def __getattr__(name):

@@ -110,6 +110,10 @@ PAPERS: dict[str, Paper] = {p.id: p for p in (
           "bumplib's own worked example (notebook 07): any supported phone export, the "
           "equivalent quarter car of bumplib.identify, ISO 2631-1:1997",
           "07_your_recording.ipynb"),
+    Paper("bump_map", "Sweeps at scale: a 10⁵-case bump-design map (worked example)",
+          "bumplib worked example (notebook 08): bumplib.bump_map over the linear models of "
+          "bumplib.models; no published numbers",
+          "08_sweeps_at_scale.ipynb"),
 )}
 
 

@@ -14,8 +14,8 @@ process: it is skipped and said so; every other failure is a failure.
 
 Without ``--venv`` it first sets up a temporary virtual environment exactly as the README's
 route without make does (``python -m venv``, ``pip install -r requirements.txt``,
-``pip install -e .``), so that route is tested too.  Exit status 0 only if every pass that ran
-was green.
+``pip install -e .[cluster]``), so that route is tested too.  Exit status 0 only if every pass
+that ran was green.
 """
 from __future__ import annotations
 
@@ -74,7 +74,7 @@ def pip_route(python: str, where: Path) -> str:
     steps = [[python, "-m", "venv", str(venv)]]
     py = str(venv / ("Scripts" if os.name == "nt" else "bin") / "python")
     steps += [[py, "-m", "pip", "install", "--quiet", "-r", "requirements.txt"],
-              [py, "-m", "pip", "install", "--quiet", "-e", "."]]
+              [py, "-m", "pip", "install", "--quiet", "-e", ".[cluster]"]]
     for cmd in steps:
         print("$", " ".join(cmd), flush=True)
         subprocess.run(cmd, cwd=ROOT, check=True)
