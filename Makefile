@@ -3,7 +3,8 @@
 #   make test        pytest on tests/ and pytest --nbval on notebooks/ (one pytest run)
 #   make lab         JupyterLab at the repository root, with the primer open
 #   make student     the student edition in build/student/ (solutions stubbed, outputs cleared)
-# All create .venv from the pinned requirements.txt if it is absent.
+# All create .venv from the pinned requirements.txt (and the pinned [cluster] extra of
+# pyproject.toml, Dask) if it is absent.
 # Another interpreter: make test PYTHON=python3.13 VENV=.venv-3.13
 PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV   ?= .venv
@@ -20,7 +21,7 @@ $(STAMP): requirements.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -r requirements.txt
-	$(BIN)/python -m pip install --quiet --no-deps -e .
+	$(BIN)/python -m pip install --quiet -e '.[cluster]'
 	touch $(STAMP)
 
 # notebooks/<name>.md (MyST text, the form to review and edit) <-> notebooks/<name>.ipynb
@@ -37,8 +38,10 @@ reproduce: sync
 	$(BIN)/jupytext --sync --quiet $(NOTEBOOKS)
 	$(BIN)/python -c "from bumplib.ledger import write_report; print('wrote', write_report())"
 
+# the suite on up to 4 processes (pytest-xdist; each notebook and each test file stays in one)
+PYTEST_JOBS ?= -n auto --maxprocesses 4 --dist loadfile
 test: $(STAMP)
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest $(PYTEST_JOBS)
 
 # pyflakes, pycodestyle and import order (configured in pyproject.toml [tool.ruff])
 lint: $(STAMP)
@@ -47,17 +50,17 @@ lint: $(STAMP)
 # the whole suite under several BLAS kernels / CPU feature sets / thread counts, in a fresh
 # venv set up by the README's pip route (scripts/portable.py says which ran, which were skipped)
 test-portable: $(STAMP)
-	$(BIN)/python scripts/portable.py --python $(PYTHON)
+	$(BIN)/python scripts/portable.py --python $(PYTHON) -- $(PYTEST_JOBS)
 
 # one numeric environment in the existing venv (CI: make test-kernel KERNEL=nehalem-sse)
 KERNEL ?= nehalem-sse
 test-kernel: $(STAMP)
-	$(BIN)/python scripts/portable.py --venv $(VENV) --kernels $(KERNEL)
+	$(BIN)/python scripts/portable.py --venv $(VENV) --kernels $(KERNEL) -- $(PYTEST_JOBS)
 
 # the suite on every supported Python (each in a fresh pip-route venv)
 PYTHONS ?= python3.11 python3.12 python3.13
 test-pythons:
-	set -e; for py in $(PYTHONS); do $$py scripts/portable.py --python $$py --kernels default; done
+	set -e; for py in $(PYTHONS); do $$py scripts/portable.py --python $$py --kernels default -- $(PYTEST_JOBS); done
 
 # both benchmarks run; the target fails if either misses a target
 benchmark: $(STAMP)

@@ -33,23 +33,27 @@ Examples::
 
 (``bl.sweeps`` is this module; ``bl.sweep`` is its :func:`sweep` function.)
 
-Running a sweep on a Dask cluster (optional; Dask is not a dependency of bumplib): split the
-cases into pieces and map :func:`sweep` over them, e.g.::
+Running a sweep on a Dask cluster (optional: ``pip install -e .[cluster]`` installs
+``dask[distributed]``; bumplib works without it): pass a client, and the same call runs in
+pieces as Dask tasks and returns the same table (:mod:`bumplib.cluster`)::
 
-    from dask.distributed import Client
-    client = Client("scheduler-address:8786")        # or Client() for a local cluster
-    pieces = [cases.iloc[i:i + 2000] for i in range(0, len(cases), 2000)]
-    futures = client.map(lambda c: bl.sweep(model_factory(), c, t_end=10.0, left=...,
-                                            right=..., outputs=[...], reducer="peak",
-                                            workers=1),
-                         pieces)
-    result = pd.concat(client.gather(futures), ignore_index=True)
+    from dask.distributed import Client, LocalCluster
+    client = Client(LocalCluster(n_workers=2, threads_per_worker=1))   # this machine
+    # client = Client("tcp://scheduler-host:8786")   # a real cluster: its scheduler address
+    res = bl.sweep(car, cases, outputs=["Z_ddot"], t_end=10.0, left=prof["left"],
+                   right=prof["right"], client=client, progress=True)  # Dask's progress bar
 
-Build the model and the profiles *inside* the mapped function (``model_factory``): profiles
-hold lambdas, which do not pickle.  ``workers=1`` leaves the parallelism to Dask.
+The model is sent once to each worker and its scan plans are built and cached there, once
+per worker; the road profiles travel with each task (Dask's cloudpickle sends their
+lambdas).  To build the model on the workers instead (parameters read there, or a model
+that does not pickle), map a function of your own that builds it behind a per-process cache
+(``functools.cache``) and calls ``bl.sweep(model, piece, ..., workers=1)`` — one process per
+worker thread is Dask's job then, not the sweep's.
 """
 from __future__ import annotations
 
+import contextlib
+import threading
 import time
 import warnings
 from typing import Mapping, Sequence
@@ -57,6 +61,7 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
+from . import quiet as quiet_blocks
 from .blas import blas_threads
 from .discretisation import requested_columns
 from .grid_road import grid_road
@@ -79,7 +84,8 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
           profile: Profile | None = None, road: pd.DataFrame | None = None,
           x0=None, x_start: float = 0.0, lead_time: float = 0.0,
           chunk: int | None = None, workers: int | None = None,
-          progress: bool | None = None, check_tyres: bool = True) -> pd.DataFrame:
+          progress: bool | None = None, check_tyres: bool = True, client=None,
+          piece: int | None = None) -> pd.DataFrame:
     """Simulate many cases of one model and reduce each run to a few numbers.
 
     Parameters
@@ -101,7 +107,7 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
         (one row per case and time step; large).
     t_end, dt : s.  road : a knots DataFrame used for every case instead of a layout.
     x0 : initial [q, q̇] (2n,), default rest.  x_start, lead_time : as in ``wheel_inputs``.
-    chunk : cases simulated together; default 64 roads or 32 parameter sets.  Memory
+    chunk : cases simulated together; default 128 roads or 32 parameter sets.  Memory
         holds the road samples of one chunk near its bumps and, for parameter sets or
         ``reducer=None``, chunk × (N+1) × len(outputs) floats of time series (road
         sweeps with reducers reduce a few roads at a time, inside the CPU cache).
@@ -118,13 +124,18 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
         space-separated, "" if none), with one :class:`~bumplib.WheelLiftWarning`
         for the sweep when any case lifts a wheel: the linear result is not physical there.
         It costs one more output column per wheel; ``False`` skips it.
+    client : a ``dask.distributed.Client``: run the sweep as Dask tasks on its workers
+        (:mod:`bumplib.cluster`; needs ``pip install -e .[cluster]``), ``piece`` cases per
+        task (default: about four tasks per worker thread, whole chunks).  Same result;
+        ``progress=True`` shows Dask's progress bar; a failing case raises
+        :class:`bumplib.cluster.CaseError` naming it.
 
     Returns
     -------
     DataFrame, one row per case: the case's columns, then ``<output>_<reducer>`` columns.
 
-    Large studies: see the module docstring for running pieces of ``cases`` on a Dask
-    cluster.
+    Large studies: ``client=`` (above; the module docstring says how to point it at a
+    real cluster and what happens to the model).
     """
     df = _cases_frame(cases)
     n_steps = step_count(t_end, dt)
@@ -148,12 +159,24 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
         raise ValueError("road= is one fixed road; cases cannot also set speed/scales")
     if x0 is not None:
         x0 = initial_state(model, x0)
-    if param_cols:                 # every parameter set checked before any work
+    checked = getattr(_PIECE, "checked", False)    # a piece of a sweep checked already
+    if param_cols and not checked:   # every parameter set checked before any work
         check_stack(model_stack(model, df[param_cols], outputs=[]), dt)
-    else:
+    elif not checked:
         check_time_step(model, dt)
-    chunk = int(chunk or (32 if param_cols else 64))
+    chunk = int(chunk or (32 if param_cols else 128))
     tyres = dict(model.tyre_forces) if check_tyres and model.gravity is not None else {}
+    if client is not None:         # the same sweep, in pieces, as Dask tasks
+        from .cluster import sweep_on_client
+
+        kwargs = dict(outputs=outputs, reducer=reducer, t_end=t_end, dt=dt, left=left,
+                      right=right, profile=profile, road=road, x0=x0, x_start=x_start,
+                      lead_time=lead_time, chunk=chunk, check_tyres=check_tyres)
+        res = sweep_on_client(client, model, df, kwargs, chunk=chunk, piece=piece,
+                              progress=progress)
+        if tyres:
+            _warn_wheel_lift(model, res, len(df))
+        return res
     columns = outputs + [o for o in tyres.values() if o not in outputs]
     job = _Job(model=model, cases=df, outputs=outputs, columns=columns, tyres=tyres,
                reducers=reducers, t_end=t_end, dt=dt, n_steps=n_steps, left=left,
@@ -185,9 +208,25 @@ def sweep(model, cases, *, outputs: Sequence[str], reducer="peak", t_end: float,
     finally:
         bar.close()
     res = pd.concat(parts, ignore_index=True)
-    if tyres:
+    if tyres and not checked:
         _warn_wheel_lift(model, res, len(df))
     return res
+
+
+_PIECE = threading.local()
+
+
+@contextlib.contextmanager
+def checked_piece():
+    """Sweeps in this thread run pieces of a sweep that was checked as a whole (a Dask
+    task, :mod:`bumplib.cluster`): no checks or warnings of their own — the caller gave
+    them once.  (Per thread: ``warnings.catch_warnings`` is not thread-safe.)"""
+    before = getattr(_PIECE, "checked", False)
+    _PIECE.checked = True
+    try:
+        yield
+    finally:
+        _PIECE.checked = before
 
 
 def _cases_frame(cases) -> pd.DataFrame:
@@ -232,6 +271,10 @@ def _run_chunk(job: _Job, i0: int, i1: int) -> pd.DataFrame:
     if job.param_cols:
         Y, static = _chunk_params(job, cases)
     elif job.grid is None and job.reducers:      # reduce each cache-sized group of roads
+        if all(hasattr(fn, "from_stats") for fn in job.reducers.values()):
+            stats = _chunk_roads(job, cases, quiet=True)   # skipping quiet blocks
+            if stats is not None:
+                return _quiet_frame(job, cases, stats, static, t)
         groups = []
 
         def consume(b0, b1, y):
@@ -284,10 +327,13 @@ def _road_args(job, cases):
                 right_scale=col("right_scale", 1.0) * both)
 
 
-def _chunk_roads(job, cases, consume=None):
+def _chunk_roads(job, cases, consume=None, quiet=False):
+    """Time series (B, N+1, columns) of a chunk of roads, or ``consume`` them a few roads
+    at a time; ``quiet``: the reduced statistics of :func:`bumplib.quiet.reduce_rows`
+    instead, when it applies to this chunk (else None)."""
     if job.grid is not None:       # one fixed road for every case: nothing to batch
         Y = simulate_roads(job.model, job.grid, job.columns, job.x0)
-        return np.repeat(Y, len(cases), 0)
+        return None if quiet else np.repeat(Y, len(cases), 0)
     args = _road_args(job, cases)
     if np.isnan(args["speed"]).any():
         raise ValueError("cases need a 'speed' column (m/s) to drive the road layout, or "
@@ -297,9 +343,39 @@ def _chunk_roads(job, cases, consume=None):
                       dt=job.dt, x_start=job.x_start, lead_time=job.lead_time, block=plan.L,
                       **args)
     z0 = shifted_state(plan, road, job.x0, len(job.model.coordinates))
+    if quiet:
+        if not quiet_blocks.applies(plan, road):
+            return None
+        return quiet_blocks.reduce_rows(plan, road, _stat_wants(job), z0)
     if consume is not None:
         return scan_outputs(plan, road, z0, consume=consume)
     return scan_outputs(plan, road, z0)
+
+
+def _stat_wants(job):
+    """What :func:`bumplib.quiet.reduce_rows` computes per column: the statistics every
+    reducer needs on the outputs, the minimum on the tyre forces."""
+    wants = []
+    for name in job.columns:
+        w = set()
+        if name in job.outputs:
+            for fn in job.reducers.values():
+                w.update(fn.from_stats[0])
+        if name in job.tyres.values():
+            w.add("min")
+        wants.append(tuple(w))
+    return wants
+
+
+def _quiet_frame(job, cases, stats, static, t):
+    """The chunk's rows from the statistics of :func:`bumplib.quiet.reduce_rows`."""
+    metrics = {}
+    for name in job.outputs:
+        s = stats[job.columns.index(name)]
+        for rname, fn in job.reducers.items():
+            metrics[f"{name}_{rname}"] = fn.from_stats[1](s, t)
+    minima = {w: stats[job.columns.index(o)]["min"] for w, o in job.tyres.items()}
+    return _frame(job, cases, metrics, minima, static, t)
 
 
 def _chunk_params(job, cases):
