@@ -12,7 +12,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 NOTEBOOKS := $(sort $(wildcard notebooks/*.ipynb))
 
-.PHONY: reproduce sync test lint test-portable test-kernel test-pythons lab venv clean benchmark \
+.PHONY: reproduce sync test lint test-portable test-kernel test-kernel-ci test-pythons lab venv clean benchmark \
         student test-editions test-browser browser
 
 venv: $(STAMP)
@@ -52,10 +52,17 @@ lint: $(STAMP)
 test-portable: $(STAMP)
 	$(BIN)/python scripts/portable.py --python $(PYTHON) -- $(PYTEST_JOBS)
 
-# one numeric environment in the existing venv (CI: make test-kernel KERNEL=nehalem-sse)
+# one numeric environment in the existing venv: the whole suite, or SUITE; test-kernel-ci: the
+# parts whose results can depend on the kernel (KERNEL_SUITE), what CI runs
 KERNEL ?= nehalem-sse
+SUITE  ?=
+KERNEL_SUITE := notebooks tests/test_portability.py tests/test_ledger.py tests/test_scan.py \
+        tests/test_sweep.py tests/test_quiet.py tests/test_simulate.py tests/test_properties.py
 test-kernel: $(STAMP)
-	$(BIN)/python scripts/portable.py --venv $(VENV) --kernels $(KERNEL) -- $(PYTEST_JOBS)
+	$(BIN)/python scripts/portable.py --venv $(VENV) --kernels $(KERNEL) -- $(PYTEST_JOBS) $(SUITE)
+
+test-kernel-ci: SUITE = $(KERNEL_SUITE)
+test-kernel-ci: test-kernel
 
 # the suite on every supported Python (each in a fresh pip-route venv)
 PYTHONS ?= python3.11 python3.12 python3.13

@@ -390,7 +390,8 @@ def _explain(row) -> str:
             and row["ours_lo"] is not None and expected_status(row) == "not-reproducible":
         if isinstance(row["ours_lo"], float):
             tol = row["tolerance"]
-            span = (f"ours {sig(row['ours_lo']):g} to {sig(row['ours_hi']):g} {row['unit']} "
+            lo, hi = (_shown(row[c], row["unit"]) for c in ("ours_lo", "ours_hi"))
+            span = (f"ours {lo:g} to {hi:g} {row['unit']} "
                     f"over the assumptions' plausible range, published {row['published']:g}"
                     f" ± {100 * tol:g} %")
         else:
@@ -410,12 +411,30 @@ def _display(df, ids, digits, columns, rel_col):
         # a relative difference is a fraction: below 1e-6 it is round-off, shown as 0
         df[rel_col] = df[rel_col].map(lambda v: 0.0 if v is not None and not pd.isna(v)
                                       and abs(v) < 1e-6 else v)
+    if "unit" in df:
+        # a percentage is shown to 0.01 %: it is mostly a difference of near-equal values
+        # (100 (a/b - 1)), which amplifies their round-off (a solver tolerance of 1e-8 in a
+        # and b moves 100 (a/b - 1) by ~1e-6), so 4 significant figures of a small one would
+        # depend on the BLAS kernel
+        pct = df["unit"] == "%"
+        for col in ("published", "ours", "ours_lo", "ours_hi"):
+            if col in df:
+                df.loc[pct, col] = df.loc[pct, col].map(lambda v: _shown(v, "%"))
     if columns is None:
         drop = ["kind"] if "kind" in df else []
         if "outside_domain" in df and not df["outside_domain"].astype(bool).any():
             drop.append("outside_domain")
         columns = [c for c in df.columns if c not in drop]
     return round_frame(df[list(columns)].set_index("id"), digits)
+
+
+def _shown(v, unit):
+    """A number as the ledger shows it: a percentage to 0.01 % (see :func:`_display`),
+    anything else to 4 significant figures."""
+    v = _value(v)
+    if not isinstance(v, float) or not np.isfinite(v):
+        return v
+    return round(v, 2) + 0.0 if unit == "%" else sig(v)
 
 
 def _value(v):

@@ -182,3 +182,18 @@ def test_a_claim_that_is_not_a_number_is_refused(bad):
     with pytest.raises(ValueError, match="NaN"):
         led.claim("d", "Tab. 1", "x", "mm", 10.0, 10.0, 0.05, ours_range=[1.0, bad])
     assert led.rows == []
+
+
+def test_percentages_are_shown_to_a_hundredth_whatever_the_round_off(demo_paper):
+    # 100 (a/b - 1) of two solver results moves by ~1e-6 between BLAS kernels; 4 significant
+    # figures of -0.66765 would show that (notebook 02, equal bumps, under Nehalem)
+    shown = []
+    for ours in (-0.6676499, -0.6676501):
+        led = bl.Ledger(demo_paper)
+        led.claim("p", "Sec. 3", "rect higher by", "%", 16.7, ours, 0.2, ours_range=[ours, 5.0],
+                  depends_on=["L"])
+        led.claim("q", "Tab. 1", "x", "mm", 10.0, ours, 0.05)
+        shown.append(led.table())
+    assert shown[0].loc["p", "ours"] == shown[1].loc["p", "ours"] == -0.67
+    assert shown[0].loc["p", "ours_lo"] == -0.67 and shown[0].loc["p", "published"] == 16.7
+    assert shown[0].loc["q", "ours"] == -0.6676      # other units: 4 significant figures
