@@ -383,7 +383,7 @@ def fig_speed_sweep(sweep: pd.DataFrame, published: dict | None = None,
 # recordings (Figs 9-11, 13, 14)
 
 #: recording channel (sidecar "channels") -> the simulated acceleration at the same place
-CHANNEL_SIM = {"rear_axle_left": "q4_ddot", "rear_axle_right": "q4_ddot",
+CHANNEL_SIM = {"rear_axle_left": "a_body_rear", "rear_axle_right": "a_body_rear",
                "pelvis": "q1pf_ddot", "head": "q7p_ddot"}
 
 

@@ -50,7 +50,8 @@ Parameter sources (plausible values, never tuned to a paper's result):
   [Toyota]     Toyota RAV4 2019 specifications: wheelbase 2.690 m, track ≈ 1.61 m,
                curb mass 1540–1700 kg.
   [Skoda]      the test car's data in the Skoda paper (seed 002), Tab. 1: mass 1095 kg,
-               wheelbase 2.462 m, axle loads 6.786 / 4.524 kN (vehicle data, not results).
+               wheelbase 2.462 m, axle loads 6.786 / 4.524 kN; Tab. 3: passenger seat
+               L_4 = 1.005 m behind the CG (vehicle data, not results).
   [ISO5982]    ISO 5982:2001 and Rakheja et al., Int. J. Ind. Ergon. 40 (2010) 710–732:
                seated-human principal resonance 4–6 Hz; head transmissibility peak near it.
   [BMI160]     Bosch BMI160 data sheet (noise density 180 µg/√Hz, zero-g offset ±40 mg,

@@ -44,6 +44,10 @@ class Scenario:
 
 SEAT_REAR_LEFT = dict(x=-0.55, y=0.38)
 SEAT_REAR_RIGHT = dict(x=-0.55, y=-0.38)
+#: the Skoda passenger behind the driver: Tab. 3 of the Skoda paper (seed 002) puts the
+#: passenger seat L_4 = 1.005 m behind the centre of gravity (Eq. (6), q1 − L_4 φ); the left
+#: seat of a hatchback's rear bench (driver on the left)
+SEAT_SKODA_PASSENGER = dict(x=-1.005, y=0.38)
 
 # Mount compliance of a phone (natural frequency, damping ratio), estimates, not measured:
 # lying on seat foam: k ≈ E A / t = 30 kPa x 0.01 m² / 0.1 m ≈ 3 kN/m under 0.2 kg -> ~20 Hz,
@@ -81,15 +85,28 @@ def scenarios() -> list[Scenario]:
                  notes="Viet Dung 2025 Sec. 4.2: semi-sine bump 30 cm wide, 10 cm high, "
                        "30 km/h; written as a phyphox zipped export"),
     ]
+    # The Skoda paper's "rear axle" points x_TL, x_TP (Figs 9-11) are on the BODY above the
+    # rear axle: what its simulation reports for them is "the back of the vehicle" (Sec. 5),
+    # a force-to-acceleration ratio of 290-370 kg (2914 N / 0.81 g ...: the sprung mass over the
+    # rear axle, not its 2 x 13.6 kg axle), and Fig. 14 finds measured and simulated within
+    # 22 %, which an accelerometer on the unsprung axle (several g over a 5 cm threshold)
+    # could not be.  So the generator's sensors sit on the body at the rear wheel centres'
+    # x, y (the rear suspension towers), a rigid mount.
+    rear_x, rear_h = -SMALL.b, SMALL.wheel_radius - SMALL.h_cg
     skoda_sensors = (
-        Sensor("rear_axle_left", "wheel", wheel=2, pitch_deg=3.0, roll_deg=1.0,
-               description="accelerometer on the rear axle, driver side (left), z up"),
-        Sensor("rear_axle_right", "wheel", wheel=3, pitch_deg=-2.0, roll_deg=-1.5,
-               description="accelerometer on the rear axle, passenger side (right), z up"),
-        Sensor("pelvis", "pelvis", **SEAT_REAR_LEFT, h=-0.05, yaw_deg=4.0, pitch_deg=-6.0,
+        Sensor("rear_axle_left", "body", x=rear_x, y=SMALL.track_rear / 2, h=rear_h,
+               pitch_deg=3.0, roll_deg=1.0,
+               description="accelerometer on the body above the rear axle, driver side (left), "
+                           "z up"),
+        Sensor("rear_axle_right", "body", x=rear_x, y=-SMALL.track_rear / 2, h=rear_h,
+               pitch_deg=-2.0, roll_deg=-1.5,
+               description="accelerometer on the body above the rear axle, passenger side "
+                           "(right), z up"),
+        Sensor("pelvis", "pelvis", **SEAT_SKODA_PASSENGER, h=-0.05, yaw_deg=4.0,
+               pitch_deg=-6.0,
                description="seat-pad accelerometer under the pelvis of the passenger behind "
                            "the driver"),
-        Sensor("head", "head", **SEAT_REAR_LEFT, h=0.55, yaw_deg=-3.0, pitch_deg=5.0,
+        Sensor("head", "head", **SEAT_SKODA_PASSENGER, h=0.55, yaw_deg=-3.0, pitch_deg=5.0,
                description="head-band accelerometer of the same passenger"),
     )
     for v in (10, 20, 30):
@@ -102,7 +119,9 @@ def scenarios() -> list[Scenario]:
                 notes="Skoda paper (seed 002), Figs 9-11: PZ-60/5 rubber threshold, 5 cm high "
                       "1-cos (Eq. 1); 0.50 m long in the driving direction assumed (Tab. 2 "
                       "gives width 50 and rollover length 64 without readable units); three "
-                      "runs per speed with the speed held only to about ±4 %"))
+                      "runs per speed with the speed held only to about ±4 %; the passenger "
+                      "seat L_4 = 1.005 m behind the CG (Tab. 3); the rear sensors on the body "
+                      "above the rear axle (Sec. 5: 'the back of the vehicle')"))
     out += [
         Scenario("comsol_full_car_rect_36kmh", "comsol_full_car", "rectangular_left_36kmh",
                  "sensor-logger", SMALL, 36.0, _bump("rectangle", 0.05, 0.50), "left", 12.0,
@@ -202,4 +221,4 @@ def simulate_all(scs=None):
 
 
 
-__all__ = ["SEAT_REAR_LEFT", "SEAT_REAR_RIGHT", "Scenario", "scenarios", "simulate_all"]
+__all__ = ["SEAT_REAR_LEFT", "SEAT_REAR_RIGHT", "SEAT_SKODA_PASSENGER", "Scenario", "scenarios", "simulate_all"]
