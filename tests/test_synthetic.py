@@ -150,3 +150,26 @@ def test_the_command_line_refuses_an_option_it_does_not_know(capsys):
     with pytest.raises(SystemExit):
         syn.main(["-q"])
     assert "unrecognized arguments: -q" in capsys.readouterr().err
+
+
+def test_a_loose_phone_rests_on_its_mount_and_cannot_be_pulled_down():
+    """A phone lying on a cushion (Sensor.loose): while the mount pushes, the same motion as
+    the linear mount; where the mount drops away faster than gravity, free fall (reading 0),
+    never a negative (pulling) reading; the linear filter's result is kept where it never
+    pulls."""
+    from bumplib.synthetic import sensor
+
+    dt, f_n, zeta = 2e-3, 20.0, 0.2
+    t = np.arange(0.0, 3.0, dt)
+    gentle = 9.81 + 3.0 * np.sin(2 * np.pi * 3.0 * t) * (t > 0.5)
+    lin = sensor.mount_filter(gentle[:, None], dt, f_n, zeta)[:, 0]
+    assert lin.min() > 0
+    np.testing.assert_allclose(sensor.loose_mount(gentle, dt, f_n, zeta), lin, atol=0.02)
+    mems = syn.MEMS()
+    f3 = np.column_stack([0 * t, 0 * t, gentle])
+    np.testing.assert_array_equal(sensor.sensor_chain(f3, dt, mems, (f_n, zeta), 2),
+                                  sensor.sensor_chain(f3, dt, mems, (f_n, zeta)))
+    violent = 9.81 + 30.0 * np.sin(2 * np.pi * 3.0 * t) * (t > 0.5)
+    assert sensor.mount_filter(violent[:, None], dt, f_n, zeta)[:, 0].min() < -10  # would pull
+    loose = sensor.loose_mount(violent, dt, f_n, zeta)
+    assert loose.min() == 0.0 and (loose == 0.0).sum() > 50     # it flies, several times

@@ -36,7 +36,9 @@ slow random speed modulation by the driver; engine vibration (2nd engine order) 
 wander (lateral acceleration v ψ̇) make x and y non-zero.  Integrated with fixed-step RK4 at
 2 ms (all runs batched into one array), deterministic.
 
-Sensor model (a typical MEMS accelerometer in a phone): mount tilt/yaw/roll, gravity, bias,
+Sensor model (a typical MEMS accelerometer in a phone): mount tilt/yaw/roll, the mount's
+compliance (a phone lying on a cushion or in a tray is loose: the mount cannot pull it down, so
+it flies when the body drops faster than gravity and lands again), gravity, bias,
 scale error, white noise of a given noise density, digital low-pass, quantisation of a 16-bit
 ±8 g range, ~100 Hz sampling with clock-rate error, timestamp jitter and rare dropped samples.
 

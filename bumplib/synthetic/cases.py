@@ -23,7 +23,7 @@ from .scenarios import Scenario
 from .sensor import Sensor
 from .vehicle import SMALL, SUV, Batch, Occupant, Vehicle
 
-FOAM = dict(mount_hz=20.0, mount_zeta=0.2)
+FOAM = dict(mount_hz=20.0, mount_zeta=0.2, loose=True)
 #: bump heights and lengths drawn (m): the 1-cos humps and cushions of traffic calming, 5 to
 #: 10 cm high, 0.8 to 3 m long (the papers' bumps are 5-15 cm high)
 HEIGHTS_M = (0.05, 0.10)

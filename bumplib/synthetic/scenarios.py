@@ -54,9 +54,11 @@ SEAT_SKODA_PASSENGER = dict(x=-1.005, y=0.38)
 # foam damping ζ ≈ 0.2; a clamp-arm dashboard holder: ~15 Hz, lightly damped (ζ ≈ 0.1, they
 # rattle); a rubber mat in a tray: stiffer, ~30 Hz, ζ ≈ 0.15.  Axle, seat-pad and head-band
 # accelerometers are rigid.
-FOAM = dict(mount_hz=20.0, mount_zeta=0.2)
+# A phone lying on a seat or in a tray is loose (it rests on the mount, which cannot pull it
+# down); one in a clamp holder is held.
+FOAM = dict(mount_hz=20.0, mount_zeta=0.2, loose=True)
 HOLDER = dict(mount_hz=15.0, mount_zeta=0.1)
-RUBBER_MAT = dict(mount_hz=30.0, mount_zeta=0.15)
+RUBBER_MAT = dict(mount_hz=30.0, mount_zeta=0.15, loose=True)
 
 
 def _phone_rear_seat():
@@ -198,12 +200,16 @@ def simulate_all(scs=None):
             # axle accelerometers are not phones: a ±16 g part (same noise), as used on axles
             m_j = replace(mems, range_g=16.0) if sensor.kind == "wheel" else mems
             mount = (sensor.mount_hz, sensor.mount_zeta) if sensor.mount_hz else None
+            loose = 2 if sensor.loose else None      # the sensor's z axis is the normal
             a = measure(f, t, ts, m_j, R, sc.fs, np.random.default_rng([sc.seed, 11, j]),
-                        mount=mount)
+                        mount=mount, loose_axis=loose)
             res[sensor.name] = (ts, a)
             # what the sensor feels vertically, noise-free (vehicle frame, static part
             # removed): compared with the published ranges in the sidecar
-            fz = sensor_chain(f, DT, m_j, mount)[:, 2]
+            if loose is None:
+                fz = sensor_chain(f, DT, m_j, mount)[:, 2]
+            else:                                    # the loose contact acts along its normal
+                fz = (sensor_chain(f @ R.T, DT, m_j, mount, loose) @ R)[:, 2]
             fz = fz - np.median(fz)
             peaks[sensor.name] = {"peak_abs_m_s2": float(np.abs(fz).max()),
                                   "max_m_s2": float(fz.max()), "min_m_s2": float(fz.min()),

@@ -28,6 +28,10 @@ class Sensor:
     attached to (a phone lying on seat foam, clipped in a dashboard holder, on a rubber mat),
     a single-degree-of-freedom mount of that natural frequency and damping ratio; ``None``:
     rigid (an accelerometer glued or screwed on).
+
+    ``loose``: the sensor lies unrestrained on its mount (a phone on a seat cushion or in a
+    tray): the mount pushes along the sensor's z axis (the normal) but cannot pull, so the
+    normal reading never falls below zero (free fall) — see :func:`loose_mount`.
     """
 
     name: str
@@ -42,6 +46,7 @@ class Sensor:
     description: str = ""
     mount_hz: float | None = None
     mount_zeta: float = 0.2
+    loose: bool = False
 
 
 
@@ -168,17 +173,60 @@ def mount_filter(x, dt: float, f_n: float, zeta: float) -> np.ndarray:
     return signal.sosfilt(sos, x - x[0], axis=0) + x[0]
 
 
-def sensor_chain(f, dt: float, mems: MEMS, mount: tuple | None = None) -> np.ndarray:
+def loose_mount(f_b, dt: float, f_n: float, zeta: float) -> np.ndarray:
+    """Normal specific force (m/s²) of a sensor lying loose on a compliant mount whose own
+    normal specific force is ``f_b`` (N,) on a uniform grid of step ``dt``.
+
+    The mount is the spring-damper of :func:`mount_filter` (ω = 2π f_n, ζ) that cannot pull
+    (Newton's second law for a body resting on a surface: the contact force is never
+    tensile; the same rule as the generator's tyres): with e the mount's compression,
+    f = max(ω² e + 2ζω ė, 0) and ë = f_b − f.  When f stays positive this is exactly the
+    linear mount; when the mount drops away faster than gravity the sensor flies (f = 0)
+    and lands again.  Fixed-step RK4 (ω dt = 0.25 at 20 Hz and 500 Hz), the input linear
+    between grid points."""
+    w = 2 * math.pi * f_n
+    c, k = 2 * zeta * w, w * w
+    f_b = np.asarray(f_b, float)
+    e, ed = f_b[0] / k, 0.0
+    out = np.empty_like(f_b)
+
+    def acc(e_, ed_, fb_):
+        return fb_ - max(k * e_ + c * ed_, 0.0)
+
+    for i in range(f_b.size):
+        out[i] = max(k * e + c * ed, 0.0)
+        if i == f_b.size - 1:
+            break
+        f0, f1 = f_b[i], f_b[i + 1]
+        fm = 0.5 * (f0 + f1)
+        a1 = acc(e, ed, f0)
+        a2 = acc(e + 0.5 * dt * ed, ed + 0.5 * dt * a1, fm)
+        a3 = acc(e + 0.5 * dt * (ed + 0.5 * dt * a1), ed + 0.5 * dt * a2, fm)
+        a4 = acc(e + dt * (ed + 0.5 * dt * a2), ed + dt * a3, f1)
+        e, ed = (e + dt * ed + dt * dt / 6 * (a1 + a2 + a3),
+                 ed + dt / 6 * (a1 + 2 * a2 + 2 * a3 + a4))
+    return out
+
+
+def sensor_chain(f, dt: float, mems: MEMS, mount: tuple | None = None,
+                 loose_axis: int | None = None) -> np.ndarray:
     """The noise-free part of what a sensor reads: the specific force ``f`` (N, 3) on a
     uniform grid of step ``dt`` through the mount's compliance (``mount`` = (natural
-    frequency Hz, damping ratio), None: rigid) and the accelerometer's anti-alias filter."""
+    frequency Hz, damping ratio), None: rigid) and the accelerometer's anti-alias filter.
+    ``loose_axis``: the column normal to a mount the sensor lies loose on; where the linear
+    mount would pull on it, that column follows :func:`loose_mount` instead (elsewhere the
+    two are the same motion, and the linear filter's result is kept)."""
     if mount is not None:
-        f = mount_filter(f, dt, *mount)
+        lin = mount_filter(f, dt, *mount)
+        if loose_axis is not None and lin[:, loose_axis].min() < 0.0:
+            lin[:, loose_axis] = loose_mount(f[:, loose_axis], dt, *mount)
+        f = lin
     sos = signal.butter(2, mems.lpf_hz, fs=1 / dt, output="sos")
     return signal.sosfilt(sos, f - f[0], axis=0) + f[0]
 
 
-def measure(f, t, ts, mems: MEMS, R, fs, rng, mount: tuple | None = None):
+def measure(f, t, ts, mems: MEMS, R, fs, rng, mount: tuple | None = None,
+            loose_axis: int | None = None):
     """Sensor readings at times ``ts``: rotate into the sensor frame, the mount's compliance
     (``mount`` = (natural frequency Hz, damping ratio), None: rigid), the accelerometer's
     anti-alias low-pass, scale error, bias, white noise (density × sqrt(fs/2)),
@@ -187,7 +235,7 @@ def measure(f, t, ts, mems: MEMS, R, fs, rng, mount: tuple | None = None):
     f (N, 3) specific force in the vehicle frame on the uniform grid t (s).  Returns
     a (n, 3) in m/s² in the sensor frame.
     """
-    fsn = sensor_chain(f @ R.T, t[1] - t[0], mems, mount)
+    fsn = sensor_chain(f @ R.T, t[1] - t[0], mems, mount, loose_axis)
     a = np.column_stack([np.interp(ts, t - t[0], fsn[:, j]) for j in range(3)])
     bias = mems.bias_mg * 1e-3 * G0 * rng.uniform(-1, 1, 3)
     scale = 1 + mems.scale_error * rng.uniform(-1, 1, 3)
@@ -198,5 +246,6 @@ def measure(f, t, ts, mems: MEMS, R, fs, rng, mount: tuple | None = None):
     return np.clip(a * mems.lsb, -top, top)
 
 
-__all__ = ["MEMS", "PHONE_FROM_SENSOR", "Sensor", "forward_axis", "measure", "mount_filter",
+__all__ = ["MEMS", "PHONE_FROM_SENSOR", "Sensor", "forward_axis", "loose_mount", "measure",
+           "mount_filter",
            "mount_matrix", "sample_times", "sensor_chain", "specific_force"]

@@ -14,7 +14,7 @@ from .scenarios import Scenario
 from .sensor import forward_axis
 
 GENERATOR = "bumplib.synthetic"
-VERSION = "1.1"   # 1.1: Skoda passenger seat from Tab. 3, rear sensors on the body
+VERSION = "1.1"   # 1.1: Skoda seat from Tab. 3, rear sensors on the body; loose phones
 LICENCE = "CC-BY-4.0"
 
 def _phyphox_num(v: float) -> str:
