@@ -175,6 +175,17 @@ class Identification:
         return self.speed_m_s * 3.6
 
     @property
+    def f_ride_mean_hz(self) -> float:
+        """The mean of the front- and rear-axle ride-mode frequencies (Hz): with
+        ``two_frequencies=True`` the mean of the two fitted body modes, else the one fitted
+        (``f_body_hz``).  A car has two body ride modes; where the front and rear responses
+        overlap (a bump longer than a few tenths of the wheelbase, or a slow crossing) one
+        frequency for both is a compromise weighted by where the phone lies, the two-frequency
+        fit is not (tests/test_identify.py)."""
+        return self.f_body_hz if self.f_rear_hz is None else 0.5 * (self.f_body_hz
+                                                                    + self.f_rear_hz)
+
+    @property
     def bump_height_m(self) -> float:
         """Equivalent bump height (A_f + A_r) x the described height (m): the amplitudes are
         relative to the response to the described bump, and for a phone at the centre of
@@ -201,6 +212,8 @@ class Identification:
         if self.f_rear_hz is not None:
             rows.insert(1, ("rear-axle ride frequency", self.f_rear_hz,
                             self.std.get("f_rear_hz"), "Hz"))
+            rows.insert(2, ("mean ride frequency (front, rear)", self.f_ride_mean_hz, None,
+                            "Hz"))
         df = pd.DataFrame(rows, columns=["quantity", "value", "std", "unit"])
         return df.set_index("quantity")
 

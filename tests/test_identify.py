@@ -7,7 +7,11 @@ Their truth is the generator's own linearised modes (bumplib.synthetic.cases.tru
 
 Seeds: 1000-1023 were used while developing the method; the seeds below (2000-2023) only for
 this test.  They were first run once with 8 s records; the records were then shortened to
-6 s to keep the test fast, and the errors below are those of the 6 s records.
+6 s to keep the test fast, and the errors below are those of the 6 s records.  The second
+estimator (two ride frequencies) was added after the one-frequency fit had been run on these
+seeds, so on them it is not a held-out result; on the development seeds 1000-1023 it had
+23 / 24 / 24 cases within the frequency / damping / speed bounds, the one-frequency fit
+15 / 21 / 24.
 """
 import numpy as np
 import pandas as pd
@@ -39,47 +43,71 @@ def crossing_speed(sc, result):
     return float(v[sel].mean())
 
 
+#: the two estimators validated: one ride frequency for both axle impacts, and front and rear
+#: ride frequencies fitted apart (``two_frequencies=True``, compared by their mean)
+ESTIMATORS = {"one frequency": {}, "two frequencies": {"two_frequencies": True}}
+
+
 @pytest.fixture(scope="module")
 def identified():
     scs = [cases.identification_case(s) for s in TEST_SEEDS]
-    rows = []
+    rows = {name: [] for name in ESTIMATORS}
     for sc, res in zip(scs, syn.simulate_all(scs)):
-        fit = idf.identify(phone_recording(sc, res), sc.bump, wheelbase=sc.vehicle.wheelbase)
+        rec = phone_recording(sc, res)
         true = dict(cases.truth(sc.vehicle), speed_m_s=crossing_speed(sc, res))
-        row = {"seed": sc.seed}
-        for k in BOUNDS:
-            got = getattr(fit, k)
-            row[f"{k} true"], row[f"{k} fit"] = true[k], got
-            row[f"{k} err %"] = 100 * (got / true[k] - 1)
-            row[f"{k} sd %"] = 100 * fit.std[k] / got
-        rows.append(row)
-    return pd.DataFrame(rows).set_index("seed")
+        for name, options in ESTIMATORS.items():
+            fit = idf.identify(rec, sc.bump, wheelbase=sc.vehicle.wheelbase, **options)
+            got = {"f_body_hz": fit.f_ride_mean_hz, "zeta": fit.zeta,
+                   "speed_m_s": fit.speed_m_s}
+            row = {"seed": sc.seed}
+            for k in BOUNDS:
+                row[f"{k} true"], row[f"{k} fit"] = true[k], got[k]
+                row[f"{k} err %"] = 100 * (got[k] / true[k] - 1)
+                if fit.f_rear_hz is None or k != "f_body_hz":
+                    row[f"{k} sd %"] = 100 * fit.std[k] / got[k]
+            rows[name].append(row)
+    return {name: pd.DataFrame(r).set_index("seed") for name, r in rows.items()}
+
+
+def _summary(tab):
+    errs = {k: tab[f"{k} err %"].abs() for k in BOUNDS}
+    return errs, pd.DataFrame({k: {"max %": e.max(), "median %": e.median(),
+                                   "within bound": int((e <= 100 * BOUNDS[k]).sum())}
+                               for k, e in errs.items()})
 
 
 def test_identification_recovers_frequency_damping_and_speed(identified):
     """The issue's bounds: body frequency within 5 %, damping ratio within 20 %, speed within
-    5 %.  Measured on these 24 cases (6 s records): the speed is within its bound in every
-    case (max 2.6 %); the frequency in 21 (max 5.5 %, median 2.9 %) and the damping ratio in
-    21 (max 30 %, median 10 %).  The misses are cases where ISO class A roughness excites the
-    body during the short free decay that carries f and ζ (on a flat road the development
-    cases stay within 7.5 % and 25 %); the fit's own standard errors are then 2-4 times too
-    small.  So the test asserts the speed bound for every case, and the frequency and
-    damping bounds for at least 20 of the 24 cases (the number of cases the issue asks
-    for) and for the median; it prints every error.  The bounds are the issue's; they are
-    not met in every case, and the report says so."""
-    tab = identified
+    5 %, over these 24 cases (6 s records, ISO 8608 class A road, the shipped sensor noise).
+
+    Measured.  One frequency for both axle impacts: speed within its bound in every case
+    (max 2.6 %), frequency in 21 (max 5.5 %, median 2.9 %), damping ratio in 21 (max 30 %,
+    median 10 %).  Front and rear ride frequencies fitted apart, compared by their mean:
+    speed in 24 (max 2.7 %), frequency in 23 (max 5.0 %, median 2.1 %), damping in 23 (max
+    35 %, median 7.7 %).  Why.  With the roughness switched off (all else as here; runs made
+    while developing, not part of the test) the one-frequency fit still misses the bounds
+    (frequency up to 5.7 %, damping up to 25 %, worst over long or slow bumps where the two
+    axles' responses overlap): the car has two body ride modes a few per cent apart and one
+    frequency for both is a compromise; the two-frequency fit is within every bound in all
+    24 there (max 3.4 %, 19 %, 2.2 %).  What is left is the class A roughness exciting the
+    body during the short free decay that carries f and ζ; the fit's standard errors are
+    then 2-4 times too small.  So the test
+    asserts the speed bound for every case and the frequency and damping bounds for at least
+    20 (one frequency) and 22 (two frequencies) of the 24 cases and for the median, and
+    prints every error.  The bounds are the issue's; they are not met in every case."""
     with pd.option_context("display.width", 200, "display.max_columns", 20):
-        print(tab.round(3))
-    errs = {k: tab[f"{k} err %"].abs() for k in BOUNDS}
-    summary = pd.DataFrame({k: {"max %": e.max(), "median %": e.median(),
-                                "within bound": int((e <= 100 * BOUNDS[k]).sum())}
-                            for k, e in errs.items()})
-    print(summary.round(2))
-    assert len(tab) >= 20
-    assert (errs["speed_m_s"] <= 100 * BOUNDS["speed_m_s"]).all()
-    for k in ("f_body_hz", "zeta"):
-        assert (errs[k] <= 100 * BOUNDS[k]).sum() >= 20, k
-        assert errs[k].median() <= 100 * BOUNDS[k], k
+        for name, tab in identified.items():
+            print(f"--- {name}")
+            print(tab.round(3))
+            print(_summary(tab)[1].round(2))
+    for name, need in (("one frequency", 20), ("two frequencies", 22)):
+        tab = identified[name]
+        errs, _ = _summary(tab)
+        assert len(tab) >= 20
+        assert (errs["speed_m_s"] <= 100 * BOUNDS["speed_m_s"]).all(), name
+        for k in ("f_body_hz", "zeta"):
+            assert (errs[k] <= 100 * BOUNDS[k]).sum() >= need, (name, k)
+            assert errs[k].median() <= 100 * BOUNDS[k], (name, k)
 
 
 def test_identification_recovers_its_own_model_exactly():

@@ -227,4 +227,5 @@ def simulate_all(scs=None):
 
 
 
-__all__ = ["SEAT_REAR_LEFT", "SEAT_REAR_RIGHT", "SEAT_SKODA_PASSENGER", "Scenario", "scenarios", "simulate_all"]
+__all__ = ["SEAT_REAR_LEFT", "SEAT_REAR_RIGHT", "SEAT_SKODA_PASSENGER", "Scenario", "scenarios",
+           "simulate_all"]
