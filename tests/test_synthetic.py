@@ -141,6 +141,7 @@ def test_every_sidecar_states_the_published_comparison():
                 assert {"ours", "published_range", "inside", "source"} <= set(v)
                 assert v["inside"] == (v["published_range"][0] <= v["ours"]
                                        <= v["published_range"][1])
+                assert ("outside" in v) == (not v["inside"])
         else:
             assert pc["published"].startswith("none")
 

@@ -23,16 +23,38 @@ SKODA_POINT = {"rear_axle_left": "a_rear_pp", "rear_axle_right": "a_rear_pp",
                "pelvis": "a_pelvis_pp", "head": "a_head_pp"}
 
 
+#: why a value is outside its range, as far as we know (notebook 07, Sec. 7 shows the runs)
+WHY_OUTSIDE = {
+    ("viet_dung_2025", "phone"): (
+        "the generator's suspension reaches its bump stops over this bump (simulation."
+        "bump_stop_contact); the jounce clearance is assumed (0.07 m, not the RAV4's): with "
+        "0.10 m the semi-sine's peak falls inside, the trapezoid's does not; the trapezoid's "
+        "ramp/plateau split is assumed too; nothing was softened to match"),
+    ("skoda_half_car", "pelvis"): (
+        "the generator's occupant (not the paper's Muksian-Nash model): its pelvis response "
+        "hardly grows with speed over the 0.5 m threshold, the paper's does; not fitted"),
+}
+
+
+def _entry(paper, sensor, quantity, ours, lo, hi, source):
+    e = {"quantity": quantity, "ours": ours, "published_range": [lo, hi],
+         "inside": bool(lo <= ours <= hi), "source": source}
+    if not e["inside"]:
+        e["outside"] = ("above" if ours > hi else "below") + ": " + WHY_OUTSIDE.get(
+            (paper, sensor), "the generator's value from sourced vehicle data, not fitted to "
+                             "the range")
+    return e
+
+
 def published_comparison(paper: str, speed_kmh: float, peaks: dict) -> dict:
     """The sidecar's ``published_comparison``: per sensor, our value, the published range
-    and its source, and ``inside`` (true/false); ``{"published": "none"}`` for a paper that
-    published no measured acceleration."""
+    and its source, ``inside`` (true/false) and, when not, ``outside`` (above or below, and
+    why as far as we know); ``{"published": "none"}`` for a paper that published no measured
+    acceleration."""
     if paper == "viet_dung_2025":
         lo, hi = VIET_DUNG_RANGE_M_S2
-        p = peaks["phone"]["peak_abs_m_s2"]
-        return {"phone": {"quantity": "peak |vertical acceleration| (m/s²)", "ours": p,
-                          "published_range": [lo, hi], "inside": bool(lo <= p <= hi),
-                          "source": VIET_DUNG_SOURCE}}
+        return {"phone": _entry(paper, "phone", "peak |vertical acceleration| (m/s²)",
+                                peaks["phone"]["peak_abs_m_s2"], lo, hi, VIET_DUNG_SOURCE)}
     if paper == "skoda_half_car":
         tab = published.read("skoda_half_car", "sec5_peaks")
         out = {}
@@ -45,15 +67,14 @@ def published_comparison(paper: str, speed_kmh: float, peaks: dict) -> dict:
                 continue
             v = float(row["value"].iloc[0])
             lo, hi = v * (1 - SKODA_TOLERANCE), v * (1 + SKODA_TOLERANCE)
-            ours = peaks[name]["peak_to_peak_g"]
-            out[name] = {"quantity": "peak-to-peak vertical acceleration (g)", "ours": ours,
-                         "published_range": [lo, hi], "inside": bool(lo <= ours <= hi),
-                         "source": f"Skoda paper Sec. 5 ({qty} = {v:g} g at "
-                                   f"{round(speed_kmh)} km/h, simulated) with Fig. 14's "
-                                   "±22 % between measured and simulated"}
+            out[name] = _entry(paper, name, "peak-to-peak vertical acceleration (g)",
+                               peaks[name]["peak_to_peak_g"], lo, hi,
+                               f"Skoda paper Sec. 5 ({qty} = {v:g} g at {round(speed_kmh)} "
+                               "km/h, simulated) with Fig. 14's ±22 % between measured and "
+                               "simulated")
         return out
     return {"published": "none: the paper reports no measured acceleration"}
 
 
 __all__ = ["SKODA_POINT", "SKODA_TOLERANCE", "VIET_DUNG_RANGE_M_S2", "VIET_DUNG_SOURCE",
-           "published_comparison"]
+           "WHY_OUTSIDE", "published_comparison"]
