@@ -36,7 +36,9 @@ slow random speed modulation by the driver; engine vibration (2nd engine order) 
 wander (lateral acceleration v ψ̇) make x and y non-zero.  Integrated with fixed-step RK4 at
 2 ms (all runs batched into one array), deterministic.
 
-Sensor model (a typical MEMS accelerometer in a phone): mount tilt/yaw/roll, gravity, bias,
+Sensor model (a typical MEMS accelerometer in a phone): mount tilt/yaw/roll, the mount's
+compliance (a phone lying on a cushion or in a tray is loose: the mount cannot pull it down, so
+it flies when the body drops faster than gravity and lands again), gravity, bias,
 scale error, white noise of a given noise density, digital low-pass, quantisation of a 16-bit
 ±8 g range, ~100 Hz sampling with clock-rate error, timestamp jitter and rare dropped samples.
 
@@ -50,7 +52,8 @@ Parameter sources (plausible values, never tuned to a paper's result):
   [Toyota]     Toyota RAV4 2019 specifications: wheelbase 2.690 m, track ≈ 1.61 m,
                curb mass 1540–1700 kg.
   [Skoda]      the test car's data in the Skoda paper (seed 002), Tab. 1: mass 1095 kg,
-               wheelbase 2.462 m, axle loads 6.786 / 4.524 kN (vehicle data, not results).
+               wheelbase 2.462 m, axle loads 6.786 / 4.524 kN; Tab. 3: passenger seat
+               L_4 = 1.005 m behind the CG (vehicle data, not results).
   [ISO5982]    ISO 5982:2001 and Rakheja et al., Int. J. Ind. Ergon. 40 (2010) 710–732:
                seated-human principal resonance 4–6 Hz; head transmissibility peak near it.
   [BMI160]     Bosch BMI160 data sheet (noise density 180 µg/√Hz, zero-g offset ±40 mg,
