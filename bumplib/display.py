@@ -26,8 +26,8 @@ import math
 import numpy as np
 import pandas as pd
 
-__all__ = ["TIE_RTOL", "sig", "sig_text", "round_frame", "use_significant_display",
-           "leaders", "ranking"]
+__all__ = ["TIE_RTOL", "sig", "sig_text", "round_frame", "round_percent",
+           "use_significant_display", "leaders", "ranking"]
 
 TIE_RTOL = 1e-6
 
@@ -60,6 +60,21 @@ def round_frame(df: pd.DataFrame, digits: int = 4) -> pd.DataFrame:
         elif out[c].dtype == object:
             out[c] = out[c].map(lambda v: sig(v, digits) if isinstance(v, float) else v)
     return out
+
+
+def round_percent(x):
+    """A percentage (a number, Series or DataFrame of them) as shown: to 0.01 %.
+
+    A percentage is mostly a difference of near-equal values, 100 (a/b - 1), which amplifies
+    their round-off: a solver tolerance of 1e-8 in a and b moves it by ~1e-6, so 4 significant
+    figures of a small one (-0.6677 or -0.6676) would depend on the BLAS kernel.
+    """
+    if isinstance(x, (pd.Series, pd.DataFrame)):
+        return x.map(round_percent)
+    if isinstance(x, (bool, np.bool_)) or not isinstance(x, (int, float, np.number)):
+        return x
+    x = float(x)
+    return round(x, 2) + 0.0 if math.isfinite(x) else x       # + 0.0: no "-0"
 
 
 def use_significant_display(digits: int = 4) -> None:

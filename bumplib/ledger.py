@@ -37,7 +37,7 @@ import numpy as np
 import pandas as pd
 
 from . import assumptions, files
-from .display import round_frame, sig  # noqa: F401 (sig: the ledger's rounding rule)
+from .display import round_frame, round_percent, sig  # noqa: F401 (sig: the ledger's rounding rule)
 from .paths import repo_root
 from .registry import PAPERS
 
@@ -412,10 +412,7 @@ def _display(df, ids, digits, columns, rel_col):
         df[rel_col] = df[rel_col].map(lambda v: 0.0 if v is not None and not pd.isna(v)
                                       and abs(v) < 1e-6 else v)
     if "unit" in df:
-        # a percentage is shown to 0.01 %: it is mostly a difference of near-equal values
-        # (100 (a/b - 1)), which amplifies their round-off (a solver tolerance of 1e-8 in a
-        # and b moves 100 (a/b - 1) by ~1e-6), so 4 significant figures of a small one would
-        # depend on the BLAS kernel
+        # percentages to 0.01 % (display.round_percent says why)
         pct = df["unit"] == "%"
         for col in ("published", "ours", "ours_lo", "ours_hi"):
             if col in df:
@@ -429,12 +426,12 @@ def _display(df, ids, digits, columns, rel_col):
 
 
 def _shown(v, unit):
-    """A number as the ledger shows it: a percentage to 0.01 % (see :func:`_display`),
+    """A number as the ledger shows it: a percentage to 0.01 % (:func:`display.round_percent`),
     anything else to 4 significant figures."""
     v = _value(v)
     if not isinstance(v, float) or not np.isfinite(v):
         return v
-    return round(v, 2) + 0.0 if unit == "%" else sig(v)
+    return round_percent(v) if unit == "%" else sig(v)
 
 
 def _value(v):

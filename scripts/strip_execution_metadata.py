@@ -6,7 +6,9 @@ of interactive widgets (the primer's bump explorer): its model ids are new rando
 run, so the stored notebook keeps only the widget's text form (which nbval compares; it skips
 the widget view anyway) and JupyterLab draws the widget again when the cell runs.  Warnings
 name the cell's temporary file, ``/tmp/ipykernel_<pid>/<hash>.py``: the kernel's process id
-changes on every run, so it is stored as 0 (nbval's sanitizer ignores the whole name anyway).
+changes on every run, so it is stored as 0 (nbval's sanitizer ignores the whole name anyway);
+and they name library files by absolute path, which is the writer's checkout: stored relative
+(``bumplib/simulation.py``), as ``notebooks/sanitize.cfg`` makes every run's output.
 """
 import re
 import sys
@@ -17,6 +19,7 @@ from bumplib import files
 
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 KERNEL_FILE = re.compile(r"ipykernel_\d+([/\\])")
+CHECKOUT = re.compile(r"/[\w/.-]*/(?=(?:bumplib|notebooks|data)/)")     # as sanitize.cfg [regex4]
 
 for path in sys.argv[1:]:
     nb = nbformat.read(path, as_version=4)
@@ -29,7 +32,7 @@ for path in sys.argv[1:]:
             if out.get("data", {}).pop(WIDGET_VIEW, None) is not None:
                 changed = True
             if out.get("output_type") == "stream":
-                text = KERNEL_FILE.sub(r"ipykernel_0\1", out.text)
+                text = CHECKOUT.sub("", KERNEL_FILE.sub(r"ipykernel_0\1", out.text))
                 if text != out.text:
                     out.text, changed = text, True
     if nb.metadata.get("language_info", {}).pop("version", None) is not None:

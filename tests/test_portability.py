@@ -11,6 +11,7 @@ from html.parser import HTMLParser
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 
 import bumplib as bl
@@ -226,3 +227,11 @@ def test_ranking_states_ties_in_index_order():
     tie = pd.Series({"hump": 2.0 * (1 + 1e-13), "bump": 1.0, "trapezoid": 2.0})
     assert ranking(tie) == "bump < hump = trapezoid"
     assert ranking(tie.iloc[::-1]) == "bump < trapezoid = hump"
+
+
+def test_percentages_are_rounded_to_a_hundredth_and_never_show_minus_zero():
+    from bumplib.display import round_percent
+    assert round_percent(-0.6676499) == round_percent(-0.6676501) == -0.67
+    assert str(round_percent(-0.001)) == "0.0" and round_percent("yes") == "yes"
+    frame = round_percent(pd.DataFrame({"a": [16.666, -0.004]}))
+    assert frame["a"].tolist() == [16.67, 0.0]
