@@ -30,7 +30,8 @@ __version__ = "0.1.0"
 
 # imported on first use: matplotlib (plotting) and the readers are not needed to simulate
 _LAZY = ("plotting", "comfort", "measured", "recordings", "synthetic", "identify", "crossing",
-         "papers", "exercises", "explorer", "mechanics", "tryit", "bump_map", "cluster")
+         "papers", "exercises", "explorer", "mechanics", "tryit", "bump_map", "cluster",
+         "unilateral")
 
 
 def __getattr__(name):

@@ -23,7 +23,7 @@ LAYERS = {
     2: ("lagrange", "discretisation", "numeric"),
     3: ("models",),
     4: ("grid_road", "scan_plan", "scan", "quiet", "simulation", "road_batch", "stacks",
-        "reducers", "sweeps", "cluster"),
+        "reducers", "sweeps", "cluster", "unilateral"),
     5: ("identify",),
     6: ("plotting", "ledger"),
     7: ("papers", "bump_map", "crossing", "exercises", "mechanics", "tryit", "explorer",
