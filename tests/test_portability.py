@@ -235,3 +235,27 @@ def test_percentages_are_rounded_to_a_hundredth_and_never_show_minus_zero():
     assert str(round_percent(-0.001)) == "0.0" and round_percent("yes") == "yes"
     frame = round_percent(pd.DataFrame({"a": [16.666, -0.004]}))
     assert frame["a"].tolist() == [16.67, 0.0]
+
+
+def test_a_kernel_that_does_not_answer_is_started_once_more(monkeypatch):
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("nb_conftest",
+                                                  ROOT / "notebooks" / "conftest.py")
+    hook = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(hook)
+    calls = []
+
+    def flaky(*args, **kwargs):
+        calls.append(kwargs)
+        if len(calls) == 1:
+            raise RuntimeError("Kernel didn't respond in 300 seconds")
+        return "km", "kc"
+
+    monkeypatch.setattr(hook, "_start_new_kernel", flaky)
+    assert hook._start_with_one_retry(kernel_name="k") == ("km", "kc") and len(calls) == 2
+    calls.clear()
+    monkeypatch.setattr(hook, "_start_new_kernel",
+                        lambda **kw: (_ for _ in ()).throw(RuntimeError("dead")))
+    with pytest.raises(RuntimeError, match="dead"):          # twice: still an error
+        hook._start_with_one_retry(kernel_name="k")
