@@ -240,6 +240,10 @@ def test_percentages_are_rounded_to_a_hundredth_and_never_show_minus_zero():
 def test_a_kernel_that_does_not_answer_is_started_once_more(monkeypatch):
     import importlib.util
 
+    import nbval.kernel
+
+    # loading the hook again wraps nbval's function once more: undone after the test
+    monkeypatch.setattr(nbval.kernel, "start_new_kernel", nbval.kernel.start_new_kernel)
     spec = importlib.util.spec_from_file_location("nb_conftest",
                                                   ROOT / "notebooks" / "conftest.py")
     hook = importlib.util.module_from_spec(spec)
