@@ -20,6 +20,7 @@ integrated by ``solve_ivp``, restarted at every kink and step of the road.
 """
 from __future__ import annotations
 
+import sys
 import warnings
 
 import numpy as np
@@ -220,12 +221,26 @@ def _fast_result(model, disc, knots, n_steps, tk, xs0, outputs, check_tyres):
     return res
 
 
-def _check_tyre(model, wheel, oname, force, tk, stacklevel=4):
+def _caller_stacklevel() -> int:
+    """``warnings.warn``'s stacklevel, for a warning raised in this module, that names the
+    first frame outside it: the line that called ``bl.simulate``.
+
+    Counted, not fixed: how many frames lie between depends on the path taken and on the
+    Python version (3.12 inlines list comprehensions, which were frames of their own in
+    3.11), and a stored notebook output shows the line the warning names.
+    """
+    frame, level = sys._getframe(1), 1          # the frame that calls warnings.warn
+    while frame is not None and frame.f_code.co_filename == __file__:
+        frame, level = frame.f_back, level + 1
+    return level
+
+
+def _check_tyre(model, wheel, oname, force, tk):
     """Warn when the total tyre force (static + dynamic) becomes tensile; return the event.
 
     The event (also kept in the result's ``attrs["wheel_lift"]``, so a notebook can show it
     as a table) is ``{"wheel", "t_first_s", "min_total_force_N", "static_force_N"}``, or
-    None when the tyre stays loaded.
+    None when the tyre stays loaded.  The warning names the caller of ``bl.simulate``.
     """
     ev = lift_event(model, wheel, force, tk)
     if ev is not None:
@@ -234,7 +249,7 @@ def _check_tyre(model, wheel, oname, force, tk, stacklevel=4):
             f"t = {ev['t_first_s']:.3f} s (minimum total {ev['min_total_force_N']:.0f} N, "
             f"static {ev['static_force_N']:.0f}"
             " N): the wheel leaves the road and the linear result is not physical "
-            "there", WheelLiftWarning, stacklevel=stacklevel)
+            "there", WheelLiftWarning, stacklevel=_caller_stacklevel())
     return ev
 
 
@@ -258,7 +273,7 @@ def _assemble(model, disc, knots, tk, X, outputs, check_tyres):
         cols[name] = sum(groups[g] @ row for g, row in out.rows.items())
     lifts = []
     if check_tyres and model.gravity is not None:
-        lifts = [_check_tyre(model, wheel, oname, cols[oname], tk, stacklevel=5)
+        lifts = [_check_tyre(model, wheel, oname, cols[oname], tk)
                  for wheel, oname in model.tyre_forces.items()]
     if outputs is not None:
         unknown = [c for c in outputs if c not in cols]

@@ -1,6 +1,7 @@
 """Verification of the exact simulator; every test here can fail."""
 import math
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -178,8 +179,13 @@ def test_low_level_contract_from_design(qc):
 def test_wheel_lift_warning_names_wheel_and_time(qc):
     road = bl.roads.rectangle(0.15, 0.5, x0=2.0)
     knots = bl.roads.wheel_inputs(qc, profile=road, speed=8.0, t_end=1.5)
-    with pytest.warns(WheelLiftWarning, match=r"tyre force at r becomes tensile at t = "):
+    with pytest.warns(WheelLiftWarning, match=r"tyre force at r becomes tensile at t = ") as w:
         bl.simulate(qc, knots, t_end=1.5)
+    # it names the line that called bl.simulate (this file), on every Python version
+    assert {Path(x.filename).name for x in w} == {Path(__file__).name}
+    with pytest.warns(WheelLiftWarning) as w:
+        simulate_reference(qc, knots, t_end=1.5)
+    assert {Path(x.filename).name for x in w} == {Path(__file__).name}
     gentle = bl.roads.haversine(0.01, 3.0, x0=2.0)
     with warnings.catch_warnings():
         warnings.simplefilter("error", WheelLiftWarning)
