@@ -20,9 +20,11 @@ trial of the nonlinear parameters (variable projection); f, ζ, t_f and τ (or t
 when the wheelbase is given) by ``scipy.optimize.least_squares`` from the best point of a
 coarse grid.  The speed comes from GPS when the file has it (then τ is fitted freely and
 ``wheelbase`` is estimated as v τ), else from τ and the wheelbase the user gives; the result
-says which.  Uncertainties are the fit's Jacobian standard errors, the residual variance
-counted over the effectively independent samples (2 ``lowpass_hz`` per second), which the
-test checks against the actual errors on synthetic drives.
+says which.  Two uncertainties are reported.  ``std``: the fit's Jacobian standard errors,
+the residual variance counted over the effectively independent samples (2 ``lowpass_hz`` per
+second); they say how well this record pins the equivalent quarter car, not how far that is
+from the car.  ``accuracy``: the method's error measured on synthetic drives with known truth
+(:data:`ACCURACY`, :mod:`bumplib.validation`), 2-4 times larger, and the one to quote.
 
 ``two_frequencies=True`` fits separate front and rear frequencies (f_f, f_r): where front
 and rear impacts separate, their body responses are the front- and rear-axle ride modes, which
@@ -44,6 +46,22 @@ from scipy import optimize, signal
 
 from . import roads
 from .recordings.processing import detect_bump, require_duration
+
+#: How accurate the fit is, measured (not derived): per estimator, the 90th percentile of the
+#: relative errors (0.05 = 5 %) on 48 synthetic development drives with known truth
+#: (bumplib.validation: seeds 1000-1047, per-seed errors in data/validation/identify_errors.csv;
+#: their coverage checked on other seeds in tests/test_identify.py).  It is the error of the
+#: method, the fit's standard errors are not: those count only what the residual can tell,
+#: and were 2-4 times smaller than the actual errors on these drives.  Valid for the default
+#: options, a gentle bump and a smooth (ISO 8608 class A) road; a real car, a rougher road or
+#: a wheel leaving the road make it worse.  The frequency's is that of ``f_ride_mean_hz``;
+#: the speed's applies when the speed came from the impact delay and the wheelbase.
+ACCURACY = {
+    "one frequency": {"f_body_hz": 0.05506, "zeta": 0.2044, "speed_m_s": 0.01593},
+    "two frequencies": {"f_body_hz": 0.04414, "zeta": 0.1668, "speed_m_s": 0.02088},
+}
+#: the share of the development drives within ACCURACY
+ACCURACY_LEVEL = 0.9
 
 #: the fine time step of the model (s)
 MODEL_DT = 1 / 200
@@ -169,6 +187,9 @@ class Identification:
     assumptions: tuple = ()
     #: the height of the bump the user described (m): the amplitudes are relative to it
     bump_height_given_m: float = float("nan")
+    #: the method's measured accuracy (relative, :data:`ACCURACY`) for this estimator; keys
+    #: ``f_ride_mean_hz``, ``zeta`` and (speed from the impact delay only) ``speed_m_s``
+    accuracy: dict = field(default_factory=dict)
 
     @property
     def speed_kmh(self) -> float:
@@ -214,7 +235,14 @@ class Identification:
                             self.std.get("f_rear_hz"), "Hz"))
             rows.insert(2, ("mean ride frequency (front, rear)", self.f_ride_mean_hz, None,
                             "Hz"))
-        df = pd.DataFrame(rows, columns=["quantity", "value", "std", "unit"])
+        acc = self.accuracy
+        validated = {"body (heave) natural frequency": "f_ride_mean_hz",
+                     "mean ride frequency (front, rear)": "f_ride_mean_hz",
+                     "damping ratio": "zeta", f"speed ({self.speed_source})": "speed_m_s"}
+        rows = [r[:3] + ((acc[validated[r[0]]] * r[1]) if validated.get(r[0]) in acc
+                         else None,) + r[3:] for r in rows]
+        df = pd.DataFrame(rows, columns=["quantity", "value", "std",
+                                         f"accuracy ({ACCURACY_LEVEL:.0%})", "unit"])
         return df.set_index("quantity")
 
     def describe(self) -> str:
@@ -228,11 +256,21 @@ class Identification:
                 if self.f_rear_hz is None else
                 f"front/rear ride frequencies {self.f_body_hz:.3g}{pm('f_body_hz')} / "
                 f"{self.f_rear_hz:.3g}{pm('f_rear_hz')} Hz")
-        return (f"{freq}, damping ratio {self.zeta:.2g}{pm('zeta')}, speed "
+        text = (f"{freq}, damping ratio {self.zeta:.2g}{pm('zeta')}, speed "
                 f"{self.speed_kmh:.3g} km/h{pm('speed_m_s', 3.6)} ({self.speed_source}); "
                 f"front axle at the bump at t = {self.t_front_s:.2f} s, rear axle "
                 f"{self.delay_s:.3f} s later; the fit leaves {self.residual_rms:.2g} m/s² "
                 f"r.m.s. of a {self.signal_rms:.2g} m/s² signal (both low-passed)")
+        if self.accuracy:
+            a = self.accuracy
+            names = {"f_ride_mean_hz": "frequency", "zeta": "damping ratio",
+                     "speed_m_s": "speed"}
+            text += ("; the ± are the fit's standard errors: the method's own accuracy, "
+                     "measured on synthetic drives with known truth, is ±"
+                     + ", ±".join(f"{100 * a[k]:.2g} % ({names[k]})" for k in names if k in a)
+                     + f" in {ACCURACY_LEVEL:.0%} of them (bumplib.identify.ACCURACY), and "
+                     "worse on a real car")
+        return text
 
 
 def impact_delay(t, y, t_bump: float, tau_range=(0.08, 1.6), hp_hz: float = 4.0) -> float:
@@ -471,6 +509,12 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
     wb = wheelbase if wheelbase is not None else speed * tau
     if speed is not None and wheelbase is None:
         assumptions.append("wheelbase estimated as GPS speed x delay")
+    acc = ACCURACY["two frequencies" if two_frequencies else "one frequency"]
+    accuracy = {"f_ride_mean_hz": acc["f_body_hz"], "zeta": acc["zeta"]}
+    if speed is None:
+        accuracy["speed_m_s"] = acc["speed_m_s"]
+    if (lowpass_hz, patch, tyre_radius, before, after) != (5.0, 0.15, 0.3, 1.0, 3.5):
+        accuracy = {}                    # measured with the default options only
     return Identification(
         f_body_hz=float(f_f), zeta=float(zeta), speed_m_s=float(v), t_front_s=float(t_f),
         delay_s=float(tau), amp_front=float(amp[0]), amp_rear=float(amp[1]),
@@ -478,7 +522,7 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
         f_rear_hz=float(f_r) if two_frequencies else None, std=std,
         residual_rms=float(np.sqrt(np.mean(res ** 2))),
         signal_rms=float(np.sqrt(np.mean(obs ** 2))), window_s=(float(tg[0]), float(tg[-1])),
-        assumptions=tuple(assumptions), bump_height_given_m=float(bump_h))
+        assumptions=tuple(assumptions), bump_height_given_m=float(bump_h), accuracy=accuracy)
 
 
 def model_acceleration(ident: Identification, bump, t, patch: float = 0.15) -> pd.Series:
@@ -497,5 +541,5 @@ def model_acceleration(ident: Identification, bump, t, patch: float = 0.15) -> p
     return pd.Series(out, index=pd.Index(t, name="t"), name="az")
 
 
-__all__ = ["BUMP_SHAPES", "Identification", "body_response", "bump_profile", "identify",
-           "impact_delay", "model_acceleration"]
+__all__ = ["ACCURACY", "ACCURACY_LEVEL", "BUMP_SHAPES", "Identification", "body_response",
+           "bump_profile", "identify", "impact_delay", "model_acceleration"]

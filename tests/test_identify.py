@@ -18,55 +18,19 @@ import pandas as pd
 import pytest
 
 from bumplib import identify as idf
-from bumplib import measured as ms
 from bumplib import synthetic as syn
+from bumplib import validation as val
 from bumplib.synthetic import cases
 
-TEST_SEEDS = list(range(2000, 2024))
+TEST_SEEDS = list(val.TEST_SEEDS)
 #: the issue's bounds (relative error): body frequency, damping ratio, speed
 BOUNDS = {"f_body_hz": 0.05, "zeta": 0.20, "speed_m_s": 0.05}
 
 
-def phone_recording(sc, result):
-    ts, a = result["channels"]["phone"]
-    rec = ms.Recording(pd.DataFrame(a, columns=["ax", "ay", "az"], index=pd.Index(ts, name="t")),
-                       meta={"forward_axis": syn.forward_axis(sc.sensors[0])})
-    return rec.resample(100.0).to_vehicle_frame().remove_gravity()
-
-
-def crossing_speed(sc, result):
-    """The true mean speed while the axles cross (the generator's speed history)."""
-    t, v = result["speed"]
-    tb = result["info"]["t_front_axle_at_bump_s"]
-    v0 = result["info"]["speed_actual_kmh"] / 3.6
-    sel = (t >= tb) & (t <= tb + sc.vehicle.wheelbase / v0)
-    return float(v[sel].mean())
-
-
-#: the two estimators validated: one ride frequency for both axle impacts, and front and rear
-#: ride frequencies fitted apart (``two_frequencies=True``, compared by their mean)
-ESTIMATORS = {"one frequency": {}, "two frequencies": {"two_frequencies": True}}
-
-
 @pytest.fixture(scope="module")
 def identified():
-    scs = [cases.identification_case(s) for s in TEST_SEEDS]
-    rows = {name: [] for name in ESTIMATORS}
-    for sc, res in zip(scs, syn.simulate_all(scs)):
-        rec = phone_recording(sc, res)
-        true = dict(cases.truth(sc.vehicle), speed_m_s=crossing_speed(sc, res))
-        for name, options in ESTIMATORS.items():
-            fit = idf.identify(rec, sc.bump, wheelbase=sc.vehicle.wheelbase, **options)
-            got = {"f_body_hz": fit.f_ride_mean_hz, "zeta": fit.zeta,
-                   "speed_m_s": fit.speed_m_s}
-            row = {"seed": sc.seed}
-            for k in BOUNDS:
-                row[f"{k} true"], row[f"{k} fit"] = true[k], got[k]
-                row[f"{k} err %"] = 100 * (got[k] / true[k] - 1)
-                if fit.f_rear_hz is None or k != "f_body_hz":
-                    row[f"{k} sd %"] = 100 * fit.std[k] / got[k]
-            rows[name].append(row)
-    return {name: pd.DataFrame(r).set_index("seed") for name, r in rows.items()}
+    tab = val.identification_errors(TEST_SEEDS)
+    return {name: tab.xs(name, level="estimator") for name in val.ESTIMATORS}
 
 
 def _summary(tab):
@@ -128,6 +92,55 @@ def test_identification_recovers_frequency_damping_and_speed(identified):
             assert errs[k].median() <= 100 * BOUNDS[k], (name, k)
 
 
+def test_the_stated_accuracy_is_that_of_the_development_drives():
+    """identify.ACCURACY is the 90th percentile of the errors stored for the development
+    seeds, and the stored errors are those identify gives now (two seeds recomputed: if the
+    method changes, run bumplib.validation.write_errors and update ACCURACY)."""
+    stored = val.stored_errors()
+    for name in val.ESTIMATORS:
+        assert stored.xs(name, level="estimator").index.tolist() == list(val.DEVELOPMENT_SEEDS)
+    got = val.accuracy(stored, idf.ACCURACY_LEVEL)
+    for name, acc in idf.ACCURACY.items():
+        assert acc == pytest.approx(got[name], rel=1e-3), name
+    now = val.identification_errors([1000, 1001])
+    cols = [f"{k} err %" for k in val.QUANTITIES]
+    np.testing.assert_allclose(now[cols].to_numpy(), stored.loc[now.index, cols].to_numpy(),
+                               rtol=0, atol=0.05)
+
+
+def test_the_stated_accuracy_covers_the_test_drives(identified):
+    """Coverage on seeds the accuracy was not measured on: a 90 % accuracy should hold in
+    about 22 of 24 cases; the test asks at least 18 (fixed before the run: fewer would happen
+    with probability below 1 % if the 90 % were right)."""
+    for name, tab in identified.items():
+        acc = idf.ACCURACY[name]
+        for k in val.QUANTITIES:
+            inside = int((tab[f"{k} err %"].abs() <= 100 * acc[k]).sum())
+            print(f"{name}: {k} within ±{100 * acc[k]:.3g} % in {inside} of {len(tab)}")
+            assert inside >= 18, (name, k, inside)
+
+
+def test_the_result_reports_the_accuracy_beside_the_standard_errors():
+    prof = {"shape": "1-cos", "height_m": 0.07, "length_m": 1.2}
+    t = np.arange(0.0, 8.0, 0.01)
+    ident = idf.Identification(f_body_hz=1.25, zeta=0.3, speed_m_s=8.0, t_front_s=2.0,
+                               delay_s=2.6 / 8.0, amp_front=0.6, amp_rear=0.4,
+                               speed_source="given", wheelbase_m=2.6)
+    rec = idf.model_acceleration(ident, prof, t).to_frame()
+    fit = idf.identify(rec, prof, wheelbase=2.6, t_bump=2.0)
+    acc = idf.ACCURACY["one frequency"]
+    frame = fit.to_frame()
+    col = "accuracy (90%)"
+    assert frame.loc["damping ratio", col] == pytest.approx(acc["zeta"] * fit.zeta)
+    assert frame.loc["speed (front-rear delay and the given wheelbase)", col] == \
+        pytest.approx(acc["speed_m_s"] * fit.speed_kmh)
+    assert "measured on synthetic drives" in fit.describe()
+    # a known speed has no method accuracy; other options than the validated ones, none
+    given = idf.identify(rec, prof, wheelbase=2.6, speed=8.0, t_bump=2.0)
+    assert "speed_m_s" not in given.accuracy and "zeta" in given.accuracy
+    assert idf.identify(rec, prof, wheelbase=2.6, t_bump=2.0, lowpass_hz=4.0).accuracy == {}
+
+
 def test_identification_recovers_its_own_model_exactly():
     """The fitting machinery alone: a record made by the identification model itself (no
     noise) gives back its parameters."""
@@ -150,8 +163,8 @@ def test_identification_recovers_its_own_model_exactly():
 def test_gps_speed_is_used_and_the_wheelbase_estimated():
     sc = cases.identification_case(TEST_SEEDS[0])
     res = syn.simulate_all([sc])[0]
-    rec = phone_recording(sc, res)
-    v = crossing_speed(sc, res)
+    rec = val.phone_recording(sc, res)
+    v = val.crossing_speed(sc, res)
     data = rec.data.assign(speed=v)
     fit = idf.identify(data, sc.bump)
     assert fit.speed_source == "GPS" and fit.speed_m_s == pytest.approx(v)

@@ -27,7 +27,7 @@ LAYERS = {
     5: ("identify",),
     6: ("plotting", "ledger"),
     7: ("papers", "bump_map", "crossing", "exercises", "mechanics", "tryit", "explorer",
-        "bumplib"),
+        "validation", "bumplib"),
 }
 # imports made inside a function on purpose, against the direction of the layers: none may
 # be added without a reason here

@@ -1,0 +1,113 @@
+"""How well :func:`bumplib.identify.identify` recovers a car: errors on synthetic drives
+whose truth is known, and the accuracy they give.
+
+The drives are the seeded identification crossings of :mod:`bumplib.synthetic.cases`
+(nonlinear full car with an occupant, tyre enveloping, class A roughness, the phone on a seat
+cushion with its sensor noise), not the identification model; their truth is the generator's
+own linearised body ride modes (:func:`bumplib.synthetic.cases.truth`) and its speed history.
+
+Three sets of seeds, each with one use (tests/test_identify.py):
+
+- :data:`DEVELOPMENT_SEEDS` — the method was developed on 1000-1023; the accuracy
+  :data:`bumplib.identify.ACCURACY` is the 90th percentile of the errors on 1000-1047
+  (stored, one row per seed and estimator, in ``data/validation/identify_errors.csv``);
+- :data:`TEST_SEEDS` — the test's bounds and the coverage of that accuracy;
+- 3000-3023 — run once, after both were fixed (reported, not asserted).
+"""
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from . import identify as idf
+from . import measured as ms
+from . import synthetic as syn
+from .paths import data_dir
+from .synthetic import cases
+
+DEVELOPMENT_SEEDS = tuple(range(1000, 1048))
+TEST_SEEDS = tuple(range(2000, 2024))
+#: the estimators validated: one ride frequency for both axle impacts, and front and rear
+#: ride frequencies fitted apart (compared by their mean, ``f_ride_mean_hz``)
+ESTIMATORS = {"one frequency": {}, "two frequencies": {"two_frequencies": True}}
+#: the quantities compared (relative error)
+QUANTITIES = ("f_body_hz", "zeta", "speed_m_s")
+#: per-seed errors on the development seeds, the source of bumplib.identify.ACCURACY
+ERRORS_CSV = data_dir() / "validation" / "identify_errors.csv"
+
+
+def phone_recording(scenario, result) -> ms.Recording:
+    """The phone channel of a simulated crossing as a user would prepare it: resampled to
+    100 Hz, vehicle frame, gravity removed."""
+    ts, a = result["channels"]["phone"]
+    rec = ms.Recording(pd.DataFrame(a, columns=["ax", "ay", "az"], index=pd.Index(ts, name="t")),
+                       meta={"forward_axis": syn.forward_axis(scenario.sensors[0])})
+    return rec.resample(100.0).to_vehicle_frame().remove_gravity()
+
+
+def crossing_speed(scenario, result) -> float:
+    """The true mean speed while the axles cross (m/s; the generator's speed history)."""
+    t, v = result["speed"]
+    tb = result["info"]["t_front_axle_at_bump_s"]
+    v0 = result["info"]["speed_actual_kmh"] / 3.6
+    sel = (t >= tb) & (t <= tb + scenario.vehicle.wheelbase / v0)
+    return float(v[sel].mean())
+
+
+def identification_errors(seeds) -> pd.DataFrame:
+    """Identify every seeded crossing with each of :data:`ESTIMATORS`: one row per (estimator,
+    seed) with, per quantity, the truth, the fit, the error and the fit's standard error (both
+    in % of the truth and of the fit)."""
+    scs = [cases.identification_case(s) for s in seeds]
+    rows = []
+    for sc, res in zip(scs, syn.simulate_all(scs)):
+        rec = phone_recording(sc, res)
+        true = dict(cases.truth(sc.vehicle), speed_m_s=crossing_speed(sc, res))
+        for name, options in ESTIMATORS.items():
+            fit = idf.identify(rec, sc.bump, wheelbase=sc.vehicle.wheelbase, **options)
+            got = {"f_body_hz": fit.f_ride_mean_hz, "zeta": fit.zeta,
+                   "speed_m_s": fit.speed_m_s}
+            row = {"estimator": name, "seed": sc.seed, "tyre lift-off": res["info"][
+                "tyre_lift_off"]}
+            for k in QUANTITIES:
+                row[f"{k} true"], row[f"{k} fit"] = true[k], got[k]
+                row[f"{k} err %"] = 100 * (got[k] / true[k] - 1)
+                # the mean of two fitted frequencies has no standard error of its own
+                sd = fit.std.get(k) if fit.f_rear_hz is None or k != "f_body_hz" else None
+                row[f"{k} sd %"] = np.nan if sd is None else 100 * sd / got[k]
+            rows.append(row)
+    return pd.DataFrame(rows).set_index(["estimator", "seed"]).sort_index()
+
+
+def accuracy(errors: pd.DataFrame, level: float = 0.9) -> dict:
+    """Per estimator and quantity: the ``level`` quantile of the absolute relative errors
+    (a fraction, 0.05 = 5 %), taken as an observed error (numpy's "higher" quantile: the
+    smallest error with at least ``level`` of the cases at or below it)."""
+    out = {}
+    for name in ESTIMATORS:
+        tab = errors.xs(name, level="estimator")
+        out[name] = {k: float(np.quantile(tab[f"{k} err %"].abs().to_numpy() / 100, level,
+                                          method="higher")) for k in QUANTITIES}
+    return out
+
+
+def stored_errors() -> pd.DataFrame:
+    """The development seeds' errors as stored in :data:`ERRORS_CSV`."""
+    return pd.read_csv(ERRORS_CSV, comment="#").set_index(["estimator", "seed"]).sort_index()
+
+
+def write_errors(path=ERRORS_CSV) -> pd.DataFrame:
+    """Recompute the development seeds' errors and write them to ``path`` (about a minute);
+    then copy :func:`accuracy` of them into :data:`bumplib.identify.ACCURACY`."""
+    tab = identification_errors(DEVELOPMENT_SEEDS)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", encoding="utf-8", newline="\n") as fh:
+        fh.write("# Errors of bumplib.identify.identify on the synthetic development seeds "
+                 "(bumplib.validation.write_errors); % of the truth\n")
+        tab.to_csv(fh, float_format="%.6g", lineterminator="\n")
+    return tab
+
+
+__all__ = ["DEVELOPMENT_SEEDS", "ERRORS_CSV", "ESTIMATORS", "QUANTITIES", "TEST_SEEDS",
+           "accuracy", "crossing_speed", "identification_errors", "phone_recording",
+           "stored_errors", "write_errors"]
