@@ -45,6 +45,7 @@ import pandas as pd
 from scipy import optimize, signal
 
 from . import roads
+from .constants import STANDARD_GRAVITY
 from .recordings.processing import detect_bump, require_duration
 
 #: How accurate the fit is, measured (not derived): per estimator, the 90th percentile of the
@@ -130,11 +131,9 @@ MASS_RATIO = 0.12
 TYRE_RATIO = 10.0
 
 
-def quarter_car_poles(f_hz: float, zeta: float):
-    """The quarter car of ride frequency ``f_hz`` = sqrt(k_r / m_s) / 2π (k_r: suspension and
-    tyre in series) and damping ratio ``zeta`` = c / (2 sqrt(k_r m_s)), with the wheel of
-    :data:`MASS_RATIO`, :data:`TYRE_RATIO`: (numerator, denominator) of the body
-    acceleration per unit road velocity, per unit sprung mass, in powers of s."""
+def _quarter_car(f_hz: float, zeta: float):
+    """Suspension stiffness, damping and tyre stiffness per unit sprung mass, and the
+    characteristic polynomial D(s) of the quarter car of :func:`quarter_car_poles`."""
     wr2 = (2 * math.pi * f_hz) ** 2
     kt = TYRE_RATIO * wr2                          # per unit sprung mass
     ks = wr2 * kt / (kt - wr2)
@@ -142,6 +141,15 @@ def quarter_car_poles(f_hz: float, zeta: float):
     mu = MASS_RATIO
     # D(s) = (s² + c s + ks)(mu s² + c s + ks + kt) − (c s + ks)²
     den = np.polysub(np.polymul([1.0, c, ks], [mu, c, ks + kt]), np.polymul([c, ks], [c, ks]))
+    return ks, c, kt, den
+
+
+def quarter_car_poles(f_hz: float, zeta: float):
+    """The quarter car of ride frequency ``f_hz`` = sqrt(k_r / m_s) / 2π (k_r: suspension and
+    tyre in series) and damping ratio ``zeta`` = c / (2 sqrt(k_r m_s)), with the wheel of
+    :data:`MASS_RATIO`, :data:`TYRE_RATIO`: (numerator, denominator) of the body
+    acceleration per unit road velocity, per unit sprung mass, in powers of s."""
+    ks, c, kt, den = _quarter_car(f_hz, zeta)
     num = kt * np.polymul([1.0, 0.0], [c, ks])     # s · kt (c s + ks)
     return num, den
 
@@ -154,16 +162,47 @@ def body_mode(f_hz: float, zeta: float) -> tuple[float, float]:
     return float(abs(lam) / (2 * math.pi)), float(-lam.real / abs(lam))
 
 
+def _over_bump(num, den, t, v, bump, patch, radius):
+    """The response of num/den (per unit road velocity) to the bump under the tyre."""
+    fs = 1.0 / float(t[1] - t[0])
+    z, p, k = signal.bilinear_zpk(np.roots(num), np.roots(den), num[0] / den[0], fs=fs)
+    return signal.sosfilt(signal.zpk2sos(z, p, k), _input_rate(bump, v, t, patch, radius))
+
+
 def body_response(t: np.ndarray, f_hz: float, zeta: float, v: float, bump: roads.Profile,
                   patch: float = 0.15, radius: float = 0.3) -> np.ndarray:
     """Body acceleration (m/s²) of the quarter car (ride frequency f, damping ratio ζ, see
     :func:`quarter_car_poles`) whose tyre reaches the bump at t = 0 at speed v (m/s);
     ``t`` a uniform grid starting before 0; the tyre a ring of ``radius`` with a contact
     ``patch`` (m)."""
-    num, den = quarter_car_poles(f_hz, zeta)
-    fs = 1.0 / float(t[1] - t[0])
-    z, p, k = signal.bilinear_zpk(np.roots(num), np.roots(den), num[0] / den[0], fs=fs)
-    return signal.sosfilt(signal.zpk2sos(z, p, k), _input_rate(bump, v, t, patch, radius))
+    return _over_bump(*quarter_car_poles(f_hz, zeta), t, v, bump, patch, radius)
+
+
+#: the tyre unloading (see :func:`tyre_unloading`) from which identify says a wheel may have
+#: left the road.  Below 1 (where the model's tyre just leaves the road) because the model's
+#: wheel is a typical one, not the car's.  Chosen on a first version looking at seeds
+#: 1000-1023, 2000-2023 and 3000-3023 together; measured (bumplib.validation, both
+#: estimators): on those and 1000-1047, 33 of the 96 synthetic drives had a tyre leave the
+#: road and every one of them was warned, as were 11 of the 63 others; on 1024-1047, not looked
+#: at when choosing, 10 of 10 and 4 of 14.  A threshold of 1 would have missed 2-4 of the 33.
+LIFT_OFF_UNLOADING = 0.8
+
+
+def tyre_unloading(f_hz: float, zeta: float, v: float, bump: roads.Profile,
+                   patch: float = 0.15, radius: float = 0.3) -> float:
+    """The largest drop of the tyre's load below its static value, as a share of the static
+    load, of the quarter car of :func:`quarter_car_poles` crossing ``bump`` at ``v`` (m/s):
+    1 means the tyre just leaves the road, and beyond it the linear model is not the car.
+
+    The dynamic tyre load per unit sprung mass is k_t (r − x_u), whose transfer function per
+    unit road velocity is k_t (D(s) − k_t (s² + c s + k_s)) / (s D(s)); the static load per
+    unit sprung mass is g (1 + m_u / m_s)."""
+    ks, c, kt, den = _quarter_car(f_hz, zeta)
+    top = kt * np.polysub(den, kt * np.array([1.0, c, ks]))
+    num, _ = np.polydiv(top, [1.0, 0.0])          # D(0) = k_s k_t: s divides the numerator
+    t = np.arange(-1.0, 3.0 + 3.0 / f_hz, MODEL_DT)
+    load = _over_bump(num, den, t, v, bump, patch, radius)
+    return float(-load.min() / (STANDARD_GRAVITY * (1 + MASS_RATIO)))
 
 
 @dataclass(frozen=True)
@@ -190,6 +229,13 @@ class Identification:
     #: the method's measured accuracy (relative, :data:`ACCURACY`) for this estimator; keys
     #: ``f_ride_mean_hz``, ``zeta`` and (speed from the impact delay only) ``speed_m_s``
     accuracy: dict = field(default_factory=dict)
+    #: :func:`tyre_unloading` of the fitted quarter car over the described bump (the larger
+    #: of front and rear): at or above :data:`LIFT_OFF_UNLOADING` a wheel may have left the road
+    tyre_unloading: float = float("nan")
+
+    @property
+    def wheel_may_have_lifted(self) -> bool:
+        return bool(self.tyre_unloading >= LIFT_OFF_UNLOADING)
 
     @property
     def speed_kmh(self) -> float:
@@ -229,7 +275,8 @@ class Identification:
                 ("front-axle amplitude A_f", self.amp_front, None, "-"),
                 ("rear-axle amplitude A_r", self.amp_rear, None, "-"),
                 ("equivalent bump height (A_f + A_r) x described", self.bump_height_m, None,
-                 "m")]
+                 "m"),
+                ("tyre unloading (share of the static load)", self.tyre_unloading, None, "-")]
         if self.f_rear_hz is not None:
             rows.insert(1, ("rear-axle ride frequency", self.f_rear_hz,
                             self.std.get("f_rear_hz"), "Hz"))
@@ -261,6 +308,12 @@ class Identification:
                 f"front axle at the bump at t = {self.t_front_s:.2f} s, rear axle "
                 f"{self.delay_s:.3f} s later; the fit leaves {self.residual_rms:.2g} m/s² "
                 f"r.m.s. of a {self.signal_rms:.2g} m/s² signal (both low-passed)")
+        if self.wheel_may_have_lifted:
+            text += (f"; a wheel may have left the road: over the bump described, the "
+                     f"fitted quarter car's tyre load drops by {self.tyre_unloading:.2g} times "
+                     f"its static load (it leaves the road at 1; warned from "
+                     f"{LIFT_OFF_UNLOADING:g}), so the car was not linear there and the "
+                     "damping ratio can be off by more than the accuracy below")
         if self.accuracy:
             a = self.accuracy
             names = {"f_ride_mean_hz": "frequency", "zeta": "damping ratio",
@@ -468,6 +521,7 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
     p = np.append(sol.x, tau_fixed) if fix_tau else sol.x
     res, amp = residual(p, tg, obs)
     f_f, f_r, zeta, t_f, tau, v = unpack(p)
+    unloading = max(tyre_unloading(f_, zeta, v, bump, patch, tyre_radius) for f_ in (f_f, f_r))
     # standard errors: the residuals are correlated (low-passed), so their variance is
     # counted over the effectively independent samples, 2 lowpass_hz per second
     n_eff = max(2.0, (tg[-1] - tg[0]) * 2 * lowpass_hz)
@@ -522,7 +576,8 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
         f_rear_hz=float(f_r) if two_frequencies else None, std=std,
         residual_rms=float(np.sqrt(np.mean(res ** 2))),
         signal_rms=float(np.sqrt(np.mean(obs ** 2))), window_s=(float(tg[0]), float(tg[-1])),
-        assumptions=tuple(assumptions), bump_height_given_m=float(bump_h), accuracy=accuracy)
+        assumptions=tuple(assumptions), bump_height_given_m=float(bump_h), accuracy=accuracy,
+        tyre_unloading=unloading)
 
 
 def model_acceleration(ident: Identification, bump, t, patch: float = 0.15) -> pd.Series:
@@ -541,5 +596,6 @@ def model_acceleration(ident: Identification, bump, t, patch: float = 0.15) -> p
     return pd.Series(out, index=pd.Index(t, name="t"), name="az")
 
 
-__all__ = ["ACCURACY", "ACCURACY_LEVEL", "BUMP_SHAPES", "Identification", "body_response",
-           "bump_profile", "identify", "impact_delay", "model_acceleration"]
+__all__ = ["ACCURACY", "ACCURACY_LEVEL", "BUMP_SHAPES", "LIFT_OFF_UNLOADING", "Identification",
+           "body_response", "bump_profile", "identify", "impact_delay", "model_acceleration",
+           "tyre_unloading"]

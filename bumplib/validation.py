@@ -67,8 +67,9 @@ def identification_errors(seeds) -> pd.DataFrame:
             fit = idf.identify(rec, sc.bump, wheelbase=sc.vehicle.wheelbase, **options)
             got = {"f_body_hz": fit.f_ride_mean_hz, "zeta": fit.zeta,
                    "speed_m_s": fit.speed_m_s}
-            row = {"estimator": name, "seed": sc.seed, "tyre lift-off": res["info"][
-                "tyre_lift_off"]}
+            row = {"estimator": name, "seed": sc.seed,
+                   "tyre lift-off": res["info"]["tyre_lift_off"],
+                   "tyre unloading": fit.tyre_unloading, "warned": fit.wheel_may_have_lifted}
             for k in QUANTITIES:
                 row[f"{k} true"], row[f"{k} fit"] = true[k], got[k]
                 row[f"{k} err %"] = 100 * (got[k] / true[k] - 1)

@@ -120,6 +120,43 @@ def test_the_stated_accuracy_covers_the_test_drives(identified):
             assert inside >= 18, (name, k, inside)
 
 
+def test_a_wheel_that_left_the_road_is_warned(identified):
+    """On the test drives every crossing where a tyre left the road (the generator's own
+    record) is warned; most without lift-off are not."""
+    for name, tab in identified.items():
+        lift, warned = tab["tyre lift-off"].astype(bool), tab["warned"].astype(bool)
+        print(f"{name}: lift-off in {lift.sum()}, warned {(warned & lift).sum()} of them "
+              f"and {(warned & ~lift).sum()} of the {(~lift).sum()} others")
+        assert (warned | ~lift).all(), name
+        assert (warned & ~lift).sum() <= (~lift).sum() // 3, name
+
+
+def test_tyre_unloading_is_that_of_the_quarter_car():
+    """tyre_unloading against a direct state-space simulation of the same quarter car: the
+    dynamic tyre load k_t (r − x_u) per unit sprung mass, r the tyre path over the bump."""
+    from scipy import signal
+
+    f, zeta, v = 1.2, 0.3, 8.0
+    bump = idf.bump_profile("1-cos", 0.08, 0.9)
+    wr2 = (2 * np.pi * f) ** 2
+    kt = idf.TYRE_RATIO * wr2
+    ks, c, mu = wr2 * kt / (kt - wr2), 2 * zeta * np.sqrt(wr2), idf.MASS_RATIO
+    A = [[0, 0, 1, 0], [0, 0, 0, 1], [-ks, ks, -c, c],
+         [ks / mu, -(ks + kt) / mu, c / mu, -c / mu]]
+    sys = signal.StateSpace(A, [[0], [0], [0], [kt / mu]], [[0, -kt, 0, 0]], [[kt]])
+    t = np.arange(0.0, 5.0, 1e-3)
+    x = np.arange(-1.0, 2.0, 0.002)
+    r = np.interp(v * (t - 1.0), x, idf.tyre_path(bump, x, 0.3, 0.15))
+    _, load, _ = signal.lsim(sys, r, t)
+    want = -load.min() / (9.80665 * (1 + mu))
+    assert idf.tyre_unloading(f, zeta, v, bump) == pytest.approx(want, rel=0.02)
+    # a bump twice as high unloads the tyre twice as much where the tyre path is the bump's
+    # height scaled (no ring enveloping: radius 0), as the model is linear
+    high = idf.bump_profile("1-cos", 0.16, 0.9)
+    assert idf.tyre_unloading(f, zeta, v, high, radius=0.0) == pytest.approx(
+        2 * idf.tyre_unloading(f, zeta, v, bump, radius=0.0), rel=1e-6)
+
+
 def test_the_result_reports_the_accuracy_beside_the_standard_errors():
     prof = {"shape": "1-cos", "height_m": 0.07, "length_m": 1.2}
     t = np.arange(0.0, 8.0, 0.01)
