@@ -142,8 +142,31 @@ def test_every_sidecar_states_the_published_comparison():
                 assert v["inside"] == (v["published_range"][0] <= v["ours"]
                                        <= v["published_range"][1])
                 assert ("outside" in v) == (not v["inside"])
+                other = v["other_reading"]
+                assert other["inside"] == (other["published_range"][0] <= v["ours"]
+                                           <= other["published_range"][1])
+                assert v["verdict"] == {(True, True): "inside", (False, False): "outside"}.get(
+                    (v["inside"], other["inside"]), "not-reproducible")
         else:
             assert pc["published"].startswith("none")
+
+
+def test_each_range_is_judged_under_both_readings():
+    """The readings of comparison.READINGS give the ranges the rows carry, and a value between
+    the two ranges' ends is not-reproducible."""
+    from bumplib.synthetic import comparison as cmp
+
+    peaks = {"rear_axle_left": {"peak_to_peak_g": 1.0}, "head": {"peak_to_peak_g": 0.5}}
+    rows = cmp.published_comparison("skoda_half_car", 10.0, peaks)
+    s = 0.81                                              # Sec. 5: a_rear_pp at 10 km/h
+    assert rows["rear_axle_left"]["published_range"] == pytest.approx([0.78 * s, 1.22 * s])
+    assert rows["rear_axle_left"]["other_reading"]["published_range"] == pytest.approx(
+        [s / 1.22, s / 0.78])
+    assert rows["rear_axle_left"]["verdict"] == "not-reproducible"   # 0.988 < 1.0 < 1.038
+    assert rows["head"]["verdict"] == "outside"
+    phone = cmp.published_comparison("viet_dung_2025", 30.0, {"phone": {"peak_abs_m_s2": 30.0}})
+    assert phone["phone"]["other_reading"]["published_range"] == [7.0, 70.0]
+    assert phone["phone"]["verdict"] == "not-reproducible"
 
 
 def test_calibrated_rows_say_so_and_carry_their_record():

@@ -46,7 +46,11 @@ CALIBRATED = {
         "verdict": "flips within the range (the semi-sine's peak falls steadily with the "
                    "clearance): the chosen value is the nearest to the earlier assumption at "
                    "which the row is inside, nothing more",
-        "also_used_by": "viet_dung_2025_trapezoid_30kmh"},
+        "also_used_by": "viet_dung_2025_trapezoid_30kmh",
+        "other_reading": "under the other reading of the published range (7-70 m/s², "
+                         "comparison.READINGS) every value of the plausible range is inside and "
+                         "the earlier 0.070 m would have stood: this calibration rests on the "
+                         "7-21 m/s² reading"},
 }
 
 #: inputs swept by the same rule for which no plausible value brought the row inside: the
@@ -63,7 +67,10 @@ NOT_CALIBRATED = {
         "row": ["viet_dung_2025_trapezoid_30kmh", "phone"],
         "outcome": "no value inside: every ramp of the range peaks above 21 m/s² with the "
                    "calibrated clearance; only ramps of 0.10 m, a triangle with no plateau "
-                   "(outside the recorded range), come inside; the earlier 0.05 m is kept"},
+                   "(outside the recorded range), come inside; the earlier 0.05 m is kept",
+        "other_reading": "under the other reading of the published range (7-70 m/s², "
+                         "comparison.READINGS) the ramps of 0.04-0.08 m are inside, the earlier "
+                         "0.05 m among them, and the rule would have kept it"},
 }
 
 #: every swept input
@@ -96,11 +103,12 @@ def choose(values, peaks, low: float, high: float, before: float) -> float:
 
 def sweep(key: str) -> pd.DataFrame:
     """Re-run the calibrating row's drive over the grid of input ``key`` (all other inputs as
-    shipped): columns value, peak (m/s², the sidecar's ``ours``), inside; one batch."""
+    shipped): columns value, peak (m/s², the sidecar's ``ours``), inside, and inside under
+    the other reading of the range (``comparison.READINGS``); one batch."""
     from dataclasses import replace
 
     # imported here: vehicle and scenarios read the chosen values from this module
-    from .comparison import VIET_DUNG_RANGE_M_S2
+    from .comparison import VIET_DUNG_OTHER_RANGE_M_S2, VIET_DUNG_RANGE_M_S2
     from .scenarios import scenarios, simulate_all
 
     stem = SWEPT[key]["row"][0]
@@ -114,9 +122,10 @@ def sweep(key: str) -> pd.DataFrame:
                                         plateau_m=round(0.20 - 2 * float(r), 3)))
                 for r in vals]
     peaks = [r["peaks"]["phone"]["peak_abs_m_s2"] for r in simulate_all(runs)]
-    lo, hi = VIET_DUNG_RANGE_M_S2
+    (lo, hi), (lo2, hi2) = VIET_DUNG_RANGE_M_S2, VIET_DUNG_OTHER_RANGE_M_S2
     return pd.DataFrame({"value": vals, "peak": peaks,
-                         "inside": [lo <= p <= hi for p in peaks]})
+                         "inside": [lo <= p <= hi for p in peaks],
+                         "inside (other reading)": [lo2 <= p <= hi2 for p in peaks]})
 
 
 __all__ = ["CALIBRATED", "CALIBRATING_ROW", "NOT_CALIBRATED", "RULE", "SWEPT", "SWEPT_ONLY_ROW",

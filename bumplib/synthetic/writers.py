@@ -16,8 +16,10 @@ from .sensor import forward_axis
 GENERATOR = "bumplib.synthetic"
 #: 1.1: Skoda seat from Tab. 3, rear sensors on the body; loose phones; 1.2: the SUV's jounce
 #: clearance calibrated openly (calibration.py), every comparison row's status; the Skoda
-#: threshold 0.64 m long (Tab. 2's rollover length, was its 0.50 m width)
-VERSION = "1.2"
+#: threshold 0.64 m long (Tab. 2's rollover length, was its 0.50 m width); 1.3: every
+#: comparison row judged under both readings of its published range, with its verdict
+#: (comparison.READINGS; the recordings themselves are unchanged)
+VERSION = "1.3"
 LICENCE = "CC-BY-4.0"
 
 def _phyphox_num(v: float) -> str:
