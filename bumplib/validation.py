@@ -19,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from . import files
 from . import identify as idf
 from . import measured as ms
 from . import synthetic as syn
@@ -102,7 +103,7 @@ def write_errors(path=ERRORS_CSV) -> pd.DataFrame:
     then copy :func:`accuracy` of them into :data:`bumplib.identify.ACCURACY`."""
     tab = identification_errors(DEVELOPMENT_SEEDS)
     path.parent.mkdir(parents=True, exist_ok=True)
-    with open(path, "w", encoding="utf-8", newline="\n") as fh:
+    with files.replacing(path) as fh:              # atomic: the old table or the new one
         fh.write("# Errors of bumplib.identify.identify on the synthetic development seeds "
                  "(bumplib.validation.write_errors); % of the truth\n")
         tab.to_csv(fh, float_format="%.6g", lineterminator="\n")
