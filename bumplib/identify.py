@@ -36,6 +36,7 @@ tests identify.
 """
 from __future__ import annotations
 
+import inspect
 import math
 import warnings
 from dataclasses import dataclass, field
@@ -313,7 +314,7 @@ class Identification:
                      f"fitted quarter car's tyre load drops by {self.tyre_unloading:.2g} times "
                      f"its static load (it leaves the road at 1; warned from "
                      f"{LIFT_OFF_UNLOADING:g}), so the car was not linear there and the "
-                     "damping ratio can be off by more than the accuracy below")
+                     "damping ratio can be off by more than the method's accuracy")
         if self.accuracy:
             a = self.accuracy
             names = {"f_ride_mean_hz": "frequency", "zeta": "damping ratio",
@@ -521,7 +522,7 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
     p = np.append(sol.x, tau_fixed) if fix_tau else sol.x
     res, amp = residual(p, tg, obs)
     f_f, f_r, zeta, t_f, tau, v = unpack(p)
-    unloading = max(tyre_unloading(f_, zeta, v, bump, patch, tyre_radius) for f_ in (f_f, f_r))
+    unloading = max(tyre_unloading(f_, zeta, v, bump, patch, tyre_radius) for f_ in {f_f, f_r})
     # standard errors: the residuals are correlated (low-passed), so their variance is
     # counted over the effectively independent samples, 2 lowpass_hz per second
     n_eff = max(2.0, (tg[-1] - tg[0]) * 2 * lowpass_hz)
@@ -567,7 +568,10 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
     accuracy = {"f_ride_mean_hz": acc["f_body_hz"], "zeta": acc["zeta"]}
     if speed is None:
         accuracy["speed_m_s"] = acc["speed_m_s"]
-    if (lowpass_hz, patch, tyre_radius, before, after) != (5.0, 0.15, 0.3, 1.0, 3.5):
+    options = {"lowpass_hz": lowpass_hz, "patch": patch, "tyre_radius": tyre_radius,
+               "before": before, "after": after}
+    defaults = inspect.signature(identify).parameters
+    if any(value != defaults[name].default for name, value in options.items()):
         accuracy = {}                    # measured with the default options only
     return Identification(
         f_body_hz=float(f_f), zeta=float(zeta), speed_m_s=float(v), t_front_s=float(t_f),
