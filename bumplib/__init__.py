@@ -11,7 +11,8 @@ bump-design map and the Dask helpers.  The
 other modules (the simulation engine — ``bumplib.simulation``, ``discretisation``,
 ``knots``, ``grid_road``, ``scan_plan``, ``scan``, ``quiet``, ``road_batch``, ``stacks``,
 ``reducers``, ``workers``, ``blas`` — and ``numeric``, ``params``, ``plausibility``,
-``published``, ``registry``, ``files``) import as ``bumplib.<module>`` but are internal:
+``published``, ``registry``, ``files``, ``equivalent_quarter_car``, ``validation``) import as
+``bumplib.<module>`` but are internal:
 their names may change between versions.
 """
 from importlib import import_module

@@ -24,7 +24,7 @@ LAYERS = {
     3: ("models",),
     4: ("grid_road", "scan_plan", "scan", "quiet", "simulation", "road_batch", "stacks",
         "reducers", "sweeps", "cluster", "unilateral"),
-    5: ("identify",),
+    5: ("equivalent_quarter_car", "identify"),
     6: ("plotting", "ledger"),
     7: ("papers", "bump_map", "crossing", "exercises", "mechanics", "tryit", "explorer",
         "validation", "bumplib"),
