@@ -11,8 +11,9 @@ what it found together with a plain-words ``note`` of what it found and assumed:
    axle impacts and the wheelbase) and the equivalent quarter car
    (:func:`bumplib.identify.identify`);
 5. :func:`simulate_match` — the textbook quarter car (``bumplib.models.quarter_car``) with
-   the identified ride frequency and damping, simulated by :func:`bumplib.simulate` over
-   the bump the user describes, combined for both axles and aligned with the recording;
+   the identified ride frequencies (front and rear) and damping, simulated by
+   :func:`bumplib.simulate` over the bump the user describes, combined for both axles and
+   aligned with the recording;
 6. :func:`comfort_table` — ISO 2631-1 numbers of the recording and of the model side by side
    (:func:`bumplib.comfort.summary`).
 """
@@ -101,13 +102,18 @@ def identify_car(rec, bump: dict, wheelbase: float | None = None,
     return Step(ident, note)
 
 
-def quarter_car_params(ident, sprung_mass: float = 400.0):
+def quarter_car_params(ident, sprung_mass: float = 400.0, axle: str = "front"):
     """Parameters of the textbook quarter car with the identified ride frequency and damping
-    (a corner of ``sprung_mass`` kg; wheel per :data:`bumplib.identify.MASS_RATIO`,
-    :data:`bumplib.identify.TYRE_RATIO`)."""
+    of ``axle`` ("front" or "rear"; the rear one is the front one when a single frequency
+    was fitted), a corner of ``sprung_mass`` kg; wheel per
+    :data:`bumplib.identify.MASS_RATIO`, :data:`bumplib.identify.TYRE_RATIO`."""
     from .params import load_params
 
-    f_ride, zeta = _ride_from_mode(ident.f_body_hz, ident.zeta)
+    if axle not in ("front", "rear"):
+        raise ValueError(f"axle = {axle!r}: use 'front' or 'rear'")
+    f_mode = ident.f_rear_hz if axle == "rear" and ident.f_rear_hz is not None \
+        else ident.f_body_hz
+    f_ride, zeta = _ride_from_mode(f_mode, ident.zeta)
     k_r = sprung_mass * (2 * math.pi * f_ride) ** 2
     k_t = identify.TYRE_RATIO * k_r
     k_s = k_r * k_t / (k_t - k_r)
@@ -134,7 +140,8 @@ def _ride_from_mode(f_mode: float, zeta_mode: float):
 
 def simulate_match(rec, ident, bump: dict, t_end: float | None = None) -> Step:
     """The textbook quarter car with the identified ride, simulated by ``bl.simulate`` over
-    the described bump, front axle plus rear axle (the fitted amplitudes, the fitted delay),
+    the described bump, front axle plus rear axle (each with its own identified frequency
+    when two were fitted; the fitted amplitudes, the fitted delay),
     aligned with the recording (:func:`bumplib.recordings.align`)."""
     import warnings
 
@@ -143,24 +150,32 @@ def simulate_match(rec, ident, bump: dict, t_end: float | None = None) -> Step:
     from . import models, roads
 
     WheelLiftWarning = bl.WheelLiftWarning
-    model = models.quarter_car.build(quarter_car_params(ident))
     prof = identify.bump_profile(bump["shape"], bump["height_m"], bump["length_m"], x0=1.0,
                                  ramp=bump.get("ramp_m"))
     lead = 1.0 / ident.speed_m_s                   # the tyre reaches the bump at t = lead
     t_end = t_end or round(lead + ident.delay_s + 5.0, 1)
+    axles = ("front",) if ident.f_rear_hz is None else ("front", "rear")
+    body = {}
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", WheelLiftWarning)
-        road = roads.wheel_inputs(model, profile=prof, speed=ident.speed_m_s, t_end=t_end,
-                                  patch_length=0.15)
-        sim = bl.simulate(model, road, t_end, dt=1e-3, outputs=["z_s_ddot"])
-    a = sim["z_s_ddot"].to_numpy()
+        for axle in axles:
+            model = models.quarter_car.build(quarter_car_params(ident, axle=axle))
+            road = roads.wheel_inputs(model, profile=prof, speed=ident.speed_m_s, t_end=t_end,
+                                      patch_length=0.15)
+            sim = bl.simulate(model, road, t_end, dt=1e-3, outputs=["z_s_ddot"])
+            body[axle] = sim["z_s_ddot"].to_numpy()
     t = sim.index.to_numpy()
-    both = ident.amp_front * a + ident.amp_rear * np.interp(t - ident.delay_s, t, a, left=0.0)
+    rear = body.get("rear", body["front"])
+    both = ident.amp_front * body["front"] + ident.amp_rear * np.interp(t - ident.delay_s, t,
+                                                                        rear, left=0.0)
     model_df = pd.DataFrame({"az": both}, index=pd.Index(t, name="t"))
     shift = recordings.align(model_df, rec, channel="az", max_shift=float(rec.data.index[-1]))
     lift = any(issubclass(w.category, WheelLiftWarning) for w in caught)
-    note = (f"textbook quarter car (400 kg corner) with ride frequency and damping giving the "
-            f"identified body mode, over the {bump['shape']} bump {bump['height_m']:g} m high "
+    which = ("the identified body mode" if len(axles) == 1 else
+             "the identified front-axle body mode, and for the rear axle one with the "
+             "rear-axle mode")
+    note = (f"textbook quarter car (400 kg corner) with ride frequency and damping giving "
+            f"{which}, over the {bump['shape']} bump {bump['height_m']:g} m high "
             f"and {bump['length_m']:g} m long at {ident.speed_kmh:.1f} km/h, front axle plus "
             f"rear axle {ident.delay_s:.3f} s later (amplitudes {ident.amp_front:.2f} and "
             f"{ident.amp_rear:.2f}); aligned by cross-correlation: model time + "

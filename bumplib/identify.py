@@ -23,9 +23,16 @@ second); they say how well this record pins the equivalent quarter car, not how 
 from the car.  ``accuracy``: the method's error measured on synthetic drives with known truth
 (:data:`ACCURACY`, :mod:`bumplib.validation`), 2-4 times larger, and the one to quote.
 
-``two_frequencies=True`` fits separate front and rear frequencies (f_f, f_r): where front
-and rear impacts separate, their body responses are the front- and rear-axle ride modes, which
-together with the wheelbase give the bounce and pitch of the car.
+By default (``two_frequencies=True``) the front and rear axles have their own frequencies
+(f_f, f_r): a car has two body ride modes, and where front and rear impacts separate their body
+responses are the front- and rear-axle ride modes, which together with the wheelbase give the
+bounce and pitch of the car.  ``two_frequencies=False`` fits one frequency for both, a
+compromise weighted by where the phone lies wherever the two responses overlap; it is kept
+because it has one parameter less, and it is validated too.  Why two is the default: on the
+96 seeded drives of :mod:`bumplib.validation` (development, test and fresh seeds) the 90th
+percentile of the errors is 4.1 % against 5.5 % (frequency) and 16.7 % against 21.4 % (damping
+ratio), and with the road's roughness switched off only the two-frequency fit is within
+5 % / 20 % in every one of 48 drives (tests/test_identify.py).
 
 Nothing here knows the synthetic generator (``bumplib.synthetic``), which is a nonlinear full
 car with an occupant, tyre enveloping, roughness and a phone sensor model: that is what the
@@ -238,7 +245,7 @@ def _prepare(rec, channel):
 def identify(rec, bump, wheelbase: float | None = None, speed: float | None = None,
              channel: str = "az", lowpass_hz: float = 5.0, patch: float = 0.15,
              tyre_radius: float = 0.3,
-             before: float = 1.0, after: float = 3.5, two_frequencies: bool = False,
+             before: float = 1.0, after: float = 3.5, two_frequencies: bool = True,
              t_bump: float | None = None) -> Identification:
     """Fit the equivalent quarter car to the vertical acceleration of one crossing.
 

@@ -30,7 +30,8 @@ DEVELOPMENT_SEEDS = tuple(range(1000, 1048))
 TEST_SEEDS = tuple(range(2000, 2024))
 #: the estimators validated: one ride frequency for both axle impacts, and front and rear
 #: ride frequencies fitted apart (compared by their mean, ``f_ride_mean_hz``)
-ESTIMATORS = {"one frequency": {}, "two frequencies": {"two_frequencies": True}}
+ESTIMATORS = {"one frequency": {"two_frequencies": False},
+              "two frequencies": {"two_frequencies": True}}
 #: the quantities compared (relative error)
 QUANTITIES = ("f_body_hz", "zeta", "speed_m_s")
 #: per-seed errors on the development seeds, the source of bumplib.identify.ACCURACY

@@ -11,7 +11,8 @@ this test.  They were first run once with 8 s records; the records were then sho
 estimator (two ride frequencies) was added after the one-frequency fit had been run on these
 seeds, so on them it is not a held-out result; on the development seeds 1000-1023 it had
 23 / 24 / 24 cases within the frequency / damping / speed bounds, the one-frequency fit
-15 / 21 / 24.
+15 / 21 / 24.  It became identify's default later still, on these measurements (nothing was
+changed in either estimator then); the one-frequency fit stays as ``two_frequencies=False``.
 """
 import numpy as np
 import pandas as pd
@@ -165,10 +166,15 @@ def test_the_result_reports_the_accuracy_beside_the_standard_errors():
                                speed_source="given", wheelbase_m=2.6)
     rec = idf.model_acceleration(ident, prof, t).to_frame()
     fit = idf.identify(rec, prof, wheelbase=2.6, t_bump=2.0)
-    acc = idf.ACCURACY["one frequency"]
+    acc = idf.ACCURACY["two frequencies"]             # the default
     frame = fit.to_frame()
     col = "accuracy (90%)"
     assert frame.loc["damping ratio", col] == pytest.approx(acc["zeta"] * fit.zeta)
+    assert frame.loc["mean ride frequency (front, rear)", col] == \
+        pytest.approx(acc["f_body_hz"] * fit.f_ride_mean_hz)
+    one = idf.identify(rec, prof, wheelbase=2.6, t_bump=2.0, two_frequencies=False)
+    assert one.to_frame().loc["body (heave) natural frequency", col] == \
+        pytest.approx(idf.ACCURACY["one frequency"]["f_body_hz"] * one.f_body_hz)
     assert frame.loc["speed (front-rear delay and the given wheelbase)", col] == \
         pytest.approx(acc["speed_m_s"] * fit.speed_kmh)
     assert "measured on synthetic drives" in fit.describe()
