@@ -321,9 +321,13 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
     # only shifted in time: (1) the delay τ (or the speed) and the front impact time t_f for
     # a typical car (1.3 Hz, ζ = 0.3; the impacts' shape is set mostly by the bump), (2) the
     # frequency and damping at that τ and t_f; then least squares on all of them
-    if speed is not None and wheelbase is not None:
-        taus = np.array([wheelbase / speed])
-    elif speed is not None:
+    # τ is fitted even when the speed and the wheelbase are both known: fixing it at
+    # wheelbase / v leaves the model no way to take up its timing errors (the tyre's path,
+    # the phone's lever arm), and on the 96 seeded drives that fit was worse (two
+    # frequencies: 90th-percentile errors 6.1-6.2 % / 15-26 % against 4.3-4.8 % / 14-18 %
+    # with τ free, frequency errors up to 19 %); with τ free the validated accuracy holds
+    # (tests/test_identify.py)
+    if speed is not None:
         taus = np.exp(np.arange(np.log(0.08), np.log(1.6), 0.05))
     else:
         taus = wheelbase / np.exp(np.arange(np.log(1.5), np.log(30.0), 0.05))
@@ -380,20 +384,16 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
     tg, obs = fit_window(p0[-2] - before, p0[-2] + p0[-1] + after * max(1.0, 1.3 / p0[0]))
     lo_b = [0.3] + ([0.3] if two_frequencies else []) + [0.03, t_bump - 1.0, 0.05]
     hi_b = [5.0] + ([5.0] if two_frequencies else []) + [1.5, t_bump + 1.0, 2.0]
-    fix_tau = speed is not None and wheelbase is not None
-    if fix_tau:                      # both known: τ = wheelbase / v is not fitted
-        tau_fixed = p0[-1]
-        p0, lo_b, hi_b = p0[:-1], lo_b[:-1], hi_b[:-1]
 
     def fun(q):
-        return residual(np.append(q, tau_fixed) if fix_tau else q, tg, obs)[0]
+        return residual(q, tg, obs)[0]
 
     p0 = np.clip(p0, np.array(lo_b) + 1e-9, np.array(hi_b) - 1e-9)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         sol = optimize.least_squares(fun, p0, bounds=(lo_b, hi_b), x_scale="jac",
                                      diff_step=1e-4)
-    p = np.append(sol.x, tau_fixed) if fix_tau else sol.x
+    p = sol.x
     res, amp = residual(p, tg, obs)
     f_f, f_r, zeta, t_f, tau, v = unpack(p)
     unloading = max(tyre_unloading(f_, zeta, v, bump, patch, tyre_radius) for f_ in {f_f, f_r})
@@ -407,7 +407,7 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
         cov = np.full((sol.x.size, sol.x.size), np.nan)
     sd = np.sqrt(np.clip(np.diag(cov), 0, None))
     names = ["f_body_hz"] + (["f_rear_hz"] if two_frequencies else []) + \
-        ["zeta", "t_front_s"] + ([] if fix_tau else ["delay_s"])
+        ["zeta", "t_front_s", "delay_s"]
     std = dict(zip(names, map(float, sd)))
     # report the body mode of the fitted quarter car (its natural frequency and damping
     # ratio), with the standard errors carried through the map (delta method)
@@ -430,14 +430,17 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
     zeta, std["zeta"] = modal["f_body_hz"][1], modal["f_body_hz"][3]
     if two_frequencies:
         f_r, std["f_rear_hz"] = modal["f_rear_hz"][0], modal["f_rear_hz"][2]
-    if not fix_tau:
-        if speed is None:
-            std["speed_m_s"] = wheelbase * std["delay_s"] / tau ** 2
-        else:
-            std["wheelbase"] = speed * std["delay_s"]
+    if speed is None:
+        std["speed_m_s"] = wheelbase * std["delay_s"] / tau ** 2
+    elif wheelbase is None:
+        std["wheelbase"] = speed * std["delay_s"]
     wb = wheelbase if wheelbase is not None else speed * tau
     if speed is not None and wheelbase is None:
         assumptions.append("wheelbase estimated as GPS speed x delay")
+    elif speed is not None:          # both known: the fitted delay checks them
+        assumptions.append(f"the {source} speed and the fitted delay imply a wheelbase of "
+                           f"{speed * tau:.3g} m ± {speed * std['delay_s']:.2g} "
+                           f"(given {wheelbase:g} m)")
     acc = ACCURACY["two frequencies" if two_frequencies else "one frequency"]
     accuracy = {"f_ride_mean_hz": acc["f_body_hz"], "zeta": acc["zeta"]}
     if speed is None:

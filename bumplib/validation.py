@@ -56,17 +56,23 @@ def crossing_speed(scenario, result) -> float:
     return float(v[sel].mean())
 
 
-def identification_errors(seeds) -> pd.DataFrame:
+def identification_errors(seeds, speed_given: bool = False) -> pd.DataFrame:
     """Identify every seeded crossing with each of :data:`ESTIMATORS`: one row per (estimator,
     seed) with, per quantity, the truth, the fit, the error and the fit's standard error (both
-    in % of the truth and of the fit)."""
+    in % of the truth and of the fit).  The speed comes from the impact delay and the
+    wheelbase; with ``speed_given`` each estimator also runs with the true crossing speed
+    given as well (what a GPS without error would add), as estimator "<name>, speed given"."""
     scs = [cases.identification_case(s) for s in seeds]
+    runs = [(name, options, False) for name, options in ESTIMATORS.items()]
+    if speed_given:
+        runs += [(f"{name}, speed given", options, True) for name, options in ESTIMATORS.items()]
     rows = []
     for sc, res in zip(scs, syn.simulate_all(scs)):
         rec = phone_recording(sc, res)
         true = dict(cases.truth(sc.vehicle), speed_m_s=crossing_speed(sc, res))
-        for name, options in ESTIMATORS.items():
-            fit = idf.identify(rec, sc.bump, wheelbase=sc.vehicle.wheelbase, **options)
+        for name, options, given in runs:
+            fit = idf.identify(rec, sc.bump, wheelbase=sc.vehicle.wheelbase,
+                               speed=true["speed_m_s"] if given else None, **options)
             got = {"f_body_hz": fit.f_ride_mean_hz, "zeta": fit.zeta,
                    "speed_m_s": fit.speed_m_s}
             row = {"estimator": name, "seed": sc.seed,

@@ -98,28 +98,20 @@ def test_every_export_goes_through_notebook_07(analysed, drive, name):
 def test_all_exports_agree(analysed):
     """The same crossing read from every app's export gives the same car.  The exports differ
     in their number format, units and sign convention, and in one thing more: the Sensor
-    Logger and SensorLog files carry a GPS speed, so with the wheelbase given the delay τ is
-    fixed (wheelbase / GPS speed) instead of fitted.  So the exports are compared within each
-    speed source, where only the reading differs.
-
-    Measured across the two (this crossing, seed 2100: 38 km/h, a tyre leaves the road):
-    the delay fitted 0.251 s, from GPS 0.258 s (the generator's 0.257 s); with two ride
-    frequencies that moves the mean ride frequency from 1.595 to 1.491 Hz (the generator's
-    1.585 Hz) and the damping ratio from 0.243 to 0.298 (0.288), where one frequency for
-    both gives 1.500 and 1.486 Hz: with front and rear impacts 0.25 s apart, less than half
-    a body period, the two frequencies trade against the delay and the damping.  It is
-    printed, not asserted."""
-    groups = {}
+    Logger and SensorLog files carry a GPS speed, which is then the speed reported (the
+    others' comes from the impact delay and the wheelbase), so speeds are compared within each
+    source.  The delay is fitted in both cases: when it was fixed at wheelbase / GPS speed
+    (until this test was written), this crossing's mean ride frequency moved from 1.595 to
+    1.491 Hz with two ride frequencies (the generator's 1.585 Hz)."""
+    ref = analysed["phyphox.csv"]["identify"]
+    speeds = {}
     for name, a in analysed.items():
-        groups.setdefault(a["identify"].speed_source, []).append(name)
-    assert len(groups) == 2
-    for source, names in groups.items():
-        ref = analysed[names[0]]["identify"]
-        for name in names:
-            got = analysed[name]["identify"]
-            print(f"{source:42s} {name:28s} f {got.f_body_hz:.3f} / {got.f_rear_hz:.3f} Hz, "
-                  f"zeta {got.zeta:.3f}, {got.speed_kmh:.1f} km/h")
-            assert got.f_body_hz == pytest.approx(ref.f_body_hz, rel=0.01), name
-            assert got.f_rear_hz == pytest.approx(ref.f_rear_hz, rel=0.01), name
-            assert got.zeta == pytest.approx(ref.zeta, rel=0.02), name
-            assert got.speed_m_s == pytest.approx(ref.speed_m_s, rel=0.01), name
+        got = a["identify"]
+        print(f"{name:28s} f {got.f_body_hz:.3f} / {got.f_rear_hz:.3f} Hz, zeta "
+              f"{got.zeta:.3f}, {got.speed_kmh:.1f} km/h ({got.speed_source})")
+        assert got.f_body_hz == pytest.approx(ref.f_body_hz, rel=0.01), name
+        assert got.f_rear_hz == pytest.approx(ref.f_rear_hz, rel=0.01), name
+        assert got.zeta == pytest.approx(ref.zeta, rel=0.02), name
+        first = speeds.setdefault(got.speed_source, got.speed_m_s)
+        assert got.speed_m_s == pytest.approx(first, rel=0.01), name
+    assert len(speeds) == 2

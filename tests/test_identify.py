@@ -29,9 +29,21 @@ BOUNDS = {"f_body_hz": 0.05, "zeta": 0.20, "speed_m_s": 0.05}
 
 
 @pytest.fixture(scope="module")
-def identified():
-    tab = val.identification_errors(TEST_SEEDS)
-    return {name: tab.xs(name, level="estimator") for name in val.ESTIMATORS}
+def test_errors():
+    return val.identification_errors(TEST_SEEDS, speed_given=True)
+
+
+@pytest.fixture(scope="module")
+def identified(test_errors):
+    """Per estimator, the speed from the impact delay and the wheelbase."""
+    return {name: test_errors.xs(name, level="estimator") for name in val.ESTIMATORS}
+
+
+@pytest.fixture(scope="module")
+def identified_speed_given(test_errors):
+    """Per estimator, the true crossing speed given too (a GPS without error)."""
+    return {name: test_errors.xs(f"{name}, speed given", level="estimator")
+            for name in val.ESTIMATORS}
 
 
 def _summary(tab):
@@ -118,6 +130,24 @@ def test_the_stated_accuracy_covers_the_test_drives(identified):
         for k in val.QUANTITIES:
             inside = int((tab[f"{k} err %"].abs() <= 100 * acc[k]).sum())
             print(f"{name}: {k} within ±{100 * acc[k]:.3g} % in {inside} of {len(tab)}")
+            assert inside >= 18, (name, k, inside)
+
+
+def test_the_stated_accuracy_holds_with_the_speed_given(identified_speed_given):
+    """A file with a GPS speed and a wheelbase given: the speed is not fitted, the delay still
+    is (fixing it at wheelbase / speed was worse: on the 96 seeded drives of the development,
+    test and fresh seeds, two frequencies, 90th-percentile errors 6.1-6.2 % / 15-26 % for
+    frequency / damping ratio, in the 48 development and the 48 other drives, and frequency
+    errors up to 19 %; with the delay fitted 4.3-4.8 % / 14-18 %).  The accuracy measured
+    with the speed from the delay must hold here as well, in at least 18 of 24, as above.
+    Measured: 23 and 22 of 24 (frequency, damping ratio) with either estimator."""
+    for name, tab in identified_speed_given.items():
+        acc = idf.ACCURACY[name]
+        assert (tab["speed_m_s err %"].abs() < 1e-9).all()           # the speed as given
+        for k in ("f_body_hz", "zeta"):
+            inside = int((tab[f"{k} err %"].abs() <= 100 * acc[k]).sum())
+            print(f"{name}, speed given: {k} within ±{100 * acc[k]:.3g} % in {inside} of "
+                  f"{len(tab)}; max {tab[f'{k} err %'].abs().max():.3g} %")
             assert inside >= 18, (name, k, inside)
 
 
