@@ -15,9 +15,9 @@ are compared, so the wheel hop, the seat and the phone's mount, which the quarte
 not have, do not enter the fit.  A_f and A_r are solved by linear least squares for every
 trial of the nonlinear parameters (variable projection); f, ζ, t_f and τ (or the speed v,
 when the wheelbase is given) by ``scipy.optimize.least_squares`` from the best point of a
-coarse grid.  The speed comes from GPS when the file has it (then τ is fitted freely and
-``wheelbase`` is estimated as v τ), else from τ and the wheelbase the user gives; the result
-says which.  Two uncertainties are reported.  ``std``: the fit's Jacobian standard errors,
+coarse grid.  The speed comes from GPS when the file has it (τ is still fitted, and
+``wheelbase`` is estimated as v τ, or, when given, checked against it), else from τ and the
+wheelbase the user gives; the result says which.  Two uncertainties are reported.  ``std``: the fit's Jacobian standard errors,
 the residual variance counted over the effectively independent samples (2 ``lowpass_hz`` per
 second); they say how well this record pins the equivalent quarter car, not how far that is
 from the car.  ``accuracy``: the method's error measured on synthetic drives with known truth
