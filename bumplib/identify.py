@@ -17,11 +17,12 @@ trial of the nonlinear parameters (variable projection); f, ζ, t_f and τ (or t
 when the wheelbase is given) by ``scipy.optimize.least_squares`` from the best point of a
 coarse grid.  The speed comes from GPS when the file has it (τ is still fitted, and
 ``wheelbase`` is estimated as v τ, or, when given, checked against it), else from τ and the
-wheelbase the user gives; the result says which.  Two uncertainties are reported.  ``std``: the fit's Jacobian standard errors,
-the residual variance counted over the effectively independent samples (2 ``lowpass_hz`` per
-second); they say how well this record pins the equivalent quarter car, not how far that is
-from the car.  ``accuracy``: the method's error measured on synthetic drives with known truth
-(:data:`ACCURACY`, :mod:`bumplib.validation`), 2-4 times larger, and the one to quote.
+wheelbase the user gives; the result says which.  Two uncertainties are reported.  ``std``:
+the fit's Jacobian standard errors, the residual variance counted over the effectively
+independent samples (2 ``lowpass_hz`` per second); they say how well this record pins the
+equivalent quarter car, not how far that is from the car.  ``accuracy``: the method's error
+measured on synthetic drives with known truth (:data:`ACCURACY`, :mod:`bumplib.validation`),
+2-4 times larger, and the one to quote.
 
 By default (``two_frequencies=True``) the front and rear axles have their own frequencies
 (f_f, f_r): a car has two body ride modes, and where front and rear impacts separate their body
