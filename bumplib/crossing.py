@@ -92,7 +92,7 @@ def identify_car(rec, bump: dict, wheelbase: float | None = None,
                  speed: float | None = None, t_bump: float | None = None, **options) -> Step:
     ident = identify.identify(rec, bump, wheelbase=wheelbase, speed=speed, t_bump=t_bump,
                               **options)
-    how = {"GPS": "the GPS speed in the file",
+    how = {"GPS": "the GPS speed in the file at the crossing",
            "given": "the speed you gave",
            "front-rear delay and the given wheelbase": (
                f"the delay between the front- and rear-axle impacts ({ident.delay_s:.3f} s) "

@@ -229,6 +229,44 @@ def impact_delay(t, y, t_bump: float, tau_range=(0.08, 1.6), hp_hz: float = 4.0)
     return float(lags[k])
 
 
+#: the wheelbases cars and vans have (m): a city car's 1.8 m to a long van's 4.5 m
+PLAUSIBLE_WHEELBASE_M = (1.8, 4.5)
+#: how far the wheelbase implied by a known speed and the fitted delay may be from the one
+#: given before identify warns: several times the delay fit's own error (bumplib.validation:
+#: the speed from the delay within 2.1 % in 90 % of the drives) and a phone GPS's 1-3 %
+WHEELBASE_TOLERANCE = 0.15
+
+
+class SpeedWarning(UserWarning):
+    """The speed, the wheelbase and the fitted front-rear impact delay do not fit together:
+    the message says which and what to check."""
+
+
+#: where the GPS speed of a crossing is read (s, from the front impact): drivers slow down for
+#: a bump and speed up after it, so the speed a few seconds away is not the crossing's
+GPS_WINDOW_S = (-0.25, 0.75)
+
+
+def gps_speed_at(speed: pd.Series, t_bump: float, window=GPS_WINDOW_S,
+                 max_gap: float = 3.0) -> float | None:
+    """The GPS speed (m/s) of a crossing whose front impact is at ``t_bump`` (s): the median of
+    the ``speed`` samples within ``window`` of it, else the linear interpolation between the
+    fixes either side when they are at most ``max_gap`` s apart; None when there are none.
+    (A phone's GPS speed is smoothed over about a second: under hard braking it lags.)"""
+    fixes = speed.dropna()
+    t = fixes.index.to_numpy(float)
+    t0, t1 = t_bump + window[0], t_bump + window[1]
+    inside = fixes[(t >= t0) & (t <= t1)]
+    if len(inside):
+        return float(inside.median())
+    before, after = fixes[t < t0], fixes[t > t1]
+    if len(before) and len(after) and after.index[0] - before.index[-1] <= max_gap:
+        tc = 0.5 * (t0 + t1)
+        return float(np.interp(tc, [before.index[-1], after.index[0]],
+                               [before.iloc[-1], after.iloc[0]]))
+    return None
+
+
 def _prepare(rec, channel):
     d = rec.data if hasattr(rec, "data") else rec
     s = d[channel].dropna() if isinstance(d, pd.DataFrame) else d.dropna()
@@ -270,9 +308,9 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
         t_bump = detect_bump(pd.Series(y, index=t)).t_start
     source = "given"
     if speed is None and sp_col is not None:
-        near = sp_col[(sp_col.index > t_bump - 3) & (sp_col.index < t_bump + 3)].dropna()
-        if len(near) >= 2:
-            speed, source = float(near.median()), "GPS"
+        speed = gps_speed_at(sp_col, t_bump)
+        if speed is not None:
+            source = "GPS"
     if speed is None and wheelbase is None:
         raise ValueError("the speed is unknown (no GPS speed in the file) and no wheelbase "
                          "was given: pass wheelbase=<m> (the speed then follows from the "
@@ -442,6 +480,7 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
         assumptions.append(f"the {source} speed and the fitted delay imply a wheelbase of "
                            f"{speed * tau:.3g} m ± {speed * std['delay_s']:.2g} "
                            f"(given {wheelbase:g} m)")
+    _check_speed(speed, source, wheelbase, tau)
     acc = ACCURACY["two frequencies" if two_frequencies else "one frequency"]
     accuracy = {"f_ride_mean_hz": acc["f_body_hz"], "zeta": acc["zeta"]}
     if speed is None:
@@ -462,6 +501,26 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
         tyre_unloading=unloading)
 
 
+def _check_speed(speed, source: str, wheelbase, tau: float) -> None:
+    """Warn (:class:`SpeedWarning`) when a known speed and the fitted delay imply a wheelbase
+    no car has, or one far from the wheelbase given."""
+    if speed is None:
+        return
+    implied = speed * tau
+    lo, hi = PLAUSIBLE_WHEELBASE_M
+    what = (f"the {source} speed {speed:.3g} m/s and the fitted front-rear impact delay "
+            f"{tau:.3g} s imply a wheelbase of {implied:.3g} m")
+    if wheelbase is None and not lo <= implied <= hi:
+        warnings.warn(f"{what}, which no car has ({lo:g}-{hi:g} m): is the speed in m/s "
+                      "(km/h / 3.6)? Give wheelbase=<m> to take the speed from the delay "
+                      "instead; the frequencies and damping ratio assume this speed",
+                      SpeedWarning, stacklevel=3)
+    elif wheelbase is not None and abs(implied / wheelbase - 1) > WHEELBASE_TOLERANCE:
+        warnings.warn(f"{what}, and the wheelbase given is {wheelbase:g} m: the speed (in "
+                      "m/s?), the wheelbase or the delay found is off; the frequencies and "
+                      "damping ratio assume the speed", SpeedWarning, stacklevel=3)
+
+
 def model_acceleration(ident: Identification, bump, t, patch: float = 0.15) -> pd.Series:
     """The fitted quarter car's acceleration at the phone on times ``t`` (not low-passed)."""
     if isinstance(bump, dict):
@@ -479,7 +538,8 @@ def model_acceleration(ident: Identification, bump, t, patch: float = 0.15) -> p
 
 
 # the equivalent quarter car's names stay importable from here (bumplib.equivalent_quarter_car)
-__all__ = ["ACCURACY", "ACCURACY_LEVEL", "BUMP_SHAPES", "LIFT_OFF_UNLOADING", "MASS_RATIO",
-           "MODEL_DT", "TYRE_RATIO", "Identification", "body_mode", "body_response",
-           "bump_profile", "identify", "impact_delay", "model_acceleration", "quarter_car_poles",
-           "tyre_path", "tyre_unloading"]
+__all__ = ["ACCURACY", "ACCURACY_LEVEL", "BUMP_SHAPES", "GPS_WINDOW_S", "LIFT_OFF_UNLOADING",
+           "MASS_RATIO", "MODEL_DT", "PLAUSIBLE_WHEELBASE_M", "TYRE_RATIO", "WHEELBASE_TOLERANCE",
+           "Identification", "SpeedWarning", "body_mode",
+           "body_response", "bump_profile", "gps_speed_at", "identify", "impact_delay",
+           "model_acceleration", "quarter_car_poles", "tyre_path", "tyre_unloading"]

@@ -246,6 +246,52 @@ def test_gps_speed_is_used_and_the_wheelbase_estimated():
         idf.identify(rec, sc.bump)
 
 
+def test_the_gps_speed_is_the_crossings_not_the_approachs():
+    """A driver slows from 36 to 22 km/h for the bump and speeds up after it: the speed is
+    read at the crossing (bumplib.identify.GPS_WINDOW_S), not over the seconds around it
+    (the median over ±3 s, used until this test was written, gives 8.0 m/s here, 33 % high)."""
+    prof = {"shape": "1-cos", "height_m": 0.07, "length_m": 1.2}
+    t = np.arange(0.0, 8.0, 0.01)
+    v, wb = 6.0, 2.6
+    ident = idf.Identification(f_body_hz=1.25, zeta=0.3, speed_m_s=v, t_front_s=2.0,
+                               delay_s=wb / v, amp_front=0.6, amp_rear=0.4,
+                               speed_source="given", wheelbase_m=wb)
+    rec = idf.model_acceleration(ident, prof, t).to_frame()
+    # a fix every second, the speed falling to the crossing's and rising after it
+    fixes = pd.Series(np.interp(t, [0.0, 2.0, 2.4, 5.0], [10.0, v, v, 10.0]), index=t)
+    rec["speed"] = fixes.where(np.isclose(t % 1.0, 0.0) | np.isclose(t % 1.0, 1.0))
+    assert idf.gps_speed_at(rec["speed"], 2.0) == pytest.approx(v, rel=0.05)
+    fit = idf.identify(rec, prof, t_bump=2.0)
+    assert fit.speed_source == "GPS" and fit.speed_m_s == pytest.approx(v, rel=0.05)
+    assert fit.wheelbase_m == pytest.approx(wb, rel=0.05)
+    # no fix within 3 s of the crossing: not used
+    far = rec["speed"].where((t < 0.5) | (t > 6.5))
+    assert idf.gps_speed_at(far, 2.0) is None
+
+
+def test_a_speed_that_does_not_fit_the_delay_is_warned():
+    """A speed typed in km/h where m/s is asked, or a wheelbase that is not the car's: the
+    known speed and the fitted delay imply a wheelbase, and identify says when it is not a
+    car's or not the one given."""
+    import warnings
+
+    prof = {"shape": "1-cos", "height_m": 0.07, "length_m": 1.2}
+    t = np.arange(0.0, 8.0, 0.01)
+    v, wb = 8.0, 2.6
+    ident = idf.Identification(f_body_hz=1.25, zeta=0.3, speed_m_s=v, t_front_s=2.0,
+                               delay_s=wb / v, amp_front=0.6, amp_rear=0.4,
+                               speed_source="given", wheelbase_m=wb)
+    rec = idf.model_acceleration(ident, prof, t).to_frame()
+    with pytest.warns(idf.SpeedWarning, match=r"which no car has .*km/h"):
+        idf.identify(rec, prof, speed=v * 3.6, t_bump=2.0)           # 28.8 "m/s"
+    with pytest.warns(idf.SpeedWarning, match="the wheelbase given is 3.4 m"):
+        idf.identify(rec, prof, speed=v, wheelbase=3.4, t_bump=2.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", idf.SpeedWarning)
+        fit = idf.identify(rec, prof, speed=v, wheelbase=wb, t_bump=2.0)
+    assert any(f"wheelbase of {wb:.3g} m" in a for a in fit.assumptions)
+
+
 def test_two_frequencies_separate_the_front_and_rear_ride():
     """Where the axle impacts separate, front and rear ride frequencies are fitted apart
     (with the wheelbase they give bounce and pitch)."""
