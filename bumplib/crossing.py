@@ -64,15 +64,17 @@ def load(path, **read_options) -> Step:
 def vehicle_frame(rec, forward=None, up=None, fs: float = FS) -> Step:
     """Vehicle frame (ISO 8855), gravity removed, resampled to ``fs``."""
     veh = rec.to_vehicle_frame(forward=forward, up=up)
-    g = rec.gravity() if rec.gravity_included or {"gx", "gy", "gz"} <= set(rec.data) \
-        else np.asarray(up, float)
+    if rec.gravity_included or {"gx", "gy", "gz"} <= set(rec.data):
+        found = f"gravity {np.linalg.norm(rec.gravity()):.2f} m/s² found"
+    else:
+        found = f"gravity removed by the app; up given as {tuple(map(float, up))} (phone axes)"
     R = np.array(veh.meta["rotation"])
     tilt = math.degrees(math.acos(min(1.0, abs(R[2] @ np.array([0.0, 0.0, 1.0])))))
     out = veh.remove_gravity().resample(fs)
     rep = out.meta["resampled_from"]
     how = veh.meta.get("frame_method", "")
     fwd = forward if forward is not None else rec.meta.get("forward_axis", "from the data")
-    note = (f"gravity {np.linalg.norm(g):.2f} m/s² found; the phone's z axis was tilted "
+    note = (f"{found}; the phone's z axis was tilted "
             f"{tilt:.0f}° from vertical; x (forward) from the {how} with the phone axis "
             f"{fwd!r} pointing forward; gravity removed; resampled to {fs:g} Hz (timestamp "
             f"jitter {1e3 * rep['jitter_s']:.2g} ms, {rep['n_gaps']} gaps, longest interval "

@@ -8,7 +8,9 @@ linear-acceleration export, which has no gravity, also needs ``up``).  They must
 each other and with the drive's truth.
 """
 import dataclasses
+import re
 
+import nbformat
 import numpy as np
 import pytest
 from fixtures.measured import make_format_fixtures as fx
@@ -16,6 +18,7 @@ from scipy import signal
 
 import bumplib as bl
 from bumplib import synthetic as syn
+from bumplib.paths import repo_root
 from bumplib.synthetic import cases
 
 SEED = 2100
@@ -115,3 +118,45 @@ def test_all_exports_agree(analysed):
         first = speeds.setdefault(got.speed_source, got.speed_m_s)
         assert got.speed_m_s == pytest.approx(first, rel=0.01), name
     assert len(speeds) == 2
+
+
+NOTEBOOK_07 = repo_root() / "notebooks" / "07_your_recording.ipynb"
+
+
+def _your_part_of_notebook_07(**values):
+    """Notebook 07 up to its Sec. 7 (the shipped synthetic recordings against the papers,
+    which do not depend on the user's file), with the try-it cell's values replaced."""
+    nb = nbformat.read(NOTEBOOK_07, as_version=4)
+    end = next(i for i, c in enumerate(nb.cells) if c.cell_type == "markdown"
+               and re.search(r"^## 7\.", c.source, re.M))
+    nb.cells = nb.cells[:end]
+    cell = next(c for c in nb.cells if "try-it" in c.metadata.get("tags", []))
+    for name, value in values.items():
+        pattern = re.compile(rf"^{name} = .*?(?=\s+#|$)", re.M)
+        assert pattern.search(cell.source), name
+        cell.source = pattern.sub(f"{name} = {value!r}", cell.source, count=1)
+    return nb
+
+
+@pytest.mark.parametrize("name", list(FORMATS))
+def test_notebook_07_runs_on_every_export_by_changing_its_inputs(drive, name):
+    """The issue's "done when": each export goes through notebook 07 itself with only the
+    try-it cell changed (the file's path, the bump, the wheelbase, the phone axis that
+    pointed forward, and for the linear-acceleration export, which has no gravity, the
+    phone axis that pointed up).  None of these files is labelled synthetic, so the cells
+    that compare with a synthetic drive's truth must stand aside."""
+    import nbclient
+
+    sc, files, _ = drive
+    path, opts = files[name]
+    values = {"PATH": str(path), "BUMP": dict(sc.bump),
+              "WHEELBASE_M": sc.vehicle.wheelbase, "FORWARD": syn.forward_axis(sc.sensors[0])}
+    if "up" in opts:
+        values["UP"] = tuple(round(float(u), 3) for u in opts["up"])
+    nb = _your_part_of_notebook_07(**values)
+    nbclient.NotebookClient(nb, timeout=300, kernel_name="python3",
+                            resources={"metadata": {"path": str(NOTEBOOK_07.parent)}}).execute()
+    text = "\n".join(o.get("text", "") for c in nb.cells if c.cell_type == "code"
+                     for o in c.outputs)
+    assert f"as {FORMATS[name]!r}" in text
+    assert "SYNTHETIC" not in text

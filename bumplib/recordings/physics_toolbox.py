@@ -13,7 +13,7 @@ from ..constants import STANDARD_GRAVITY as G0
 from .text import FormatError, _find, _frame, _numeric
 
 GRAVITY_HINT = ("record with Physics Toolbox's 'g-Force Meter' (gravity included) instead of "
-                "the 'Linear Accelerometer', or pass up=(ux, uy, uz) in phone axes")
+                "the 'Linear Accelerometer'")
 
 
 def read_g_force(table, name, opts=None):

@@ -83,8 +83,9 @@ class Recording:
             raise ValueError(
                 f"this recording ({self.meta.get('app', self.format)}) has gravity removed "
                 "by the app and carries no gravity channels, so the gravity direction cannot "
-                f"be estimated: {hint}; or pass up=(ux, uy, uz) in phone axes to "
-                "to_vehicle_frame()")
+                f"be estimated: {hint}; or give the phone axis that pointed up, "
+                "up=(ux, uy, uz) in phone axes, to to_vehicle_frame() (notebook 07: UP, "
+                "e.g. (0, 0, 1) for a phone lying screen up)")
         return estimate_gravity(self.data, window)[0]
 
     def to_vehicle_frame(self, forward=None, up=None, window: float = 1.0) -> "Recording":
