@@ -52,7 +52,8 @@ def load(path, **read_options) -> Step:
             "gravity included" if rec.gravity_included else "gravity removed by the app",
             f"source: {rec.source}" + (" (a SYNTHETIC recording, not a measurement)"
                                         if rec.is_synthetic else "")]
-    for key, what in (("axis_convention", "axes"), ("files_used", "files used"),
+    for key, what in (("channel", "sensor read"), ("axis_convention", "axes"),
+                      ("files_used", "files used"),
                       ("duplicates_removed", "duplicate samples removed")):
         if key in rec.meta:
             bits.append(f"{what}: {rec.meta[key]}")

@@ -8,6 +8,7 @@ linear-acceleration export, which has no gravity, also needs ``up``).  They must
 each other and with the drive's truth.
 """
 import dataclasses
+import json
 import re
 
 import nbformat
@@ -160,3 +161,23 @@ def test_notebook_07_runs_on_every_export_by_changing_its_inputs(drive, name):
                      for o in c.outputs)
     assert f"as {FORMATS[name]!r}" in text
     assert "SYNTHETIC" not in text
+
+
+def test_notebook_07_reads_one_sensor_of_a_file_that_holds_several():
+    """A file with several sensors (here the shipped Skoda drive: rear axle left and right,
+    pelvis, head) needs the sensor named: READ_OPTIONS in the try-it cell, as the reader's
+    message says."""
+    import nbclient
+
+    meta = json.loads((repo_root() / "data" / "measured" /
+                       "skoda_half_car_20kmh_run1.json").read_text())
+    with pytest.raises(ValueError, match="READ_OPTIONS"):
+        bl.crossing.load(meta["file"])
+    nb = _your_part_of_notebook_07(PATH=meta["file"], BUMP=meta["bump"],
+                                   WHEELBASE_M=meta["vehicle"]["wheelbase_m"],
+                                   READ_OPTIONS={"channel": "rear_axle_left"})
+    nbclient.NotebookClient(nb, timeout=300, kernel_name="python3",
+                            resources={"metadata": {"path": str(NOTEBOOK_07.parent)}}).execute()
+    text = "\n".join(o.get("text", "") for c in nb.cells if c.cell_type == "code"
+                     for o in c.outputs)
+    assert "rear_axle_left" in text and "SYNTHETIC" in text

@@ -46,7 +46,8 @@ def read_table(table, name, opts=None):
     if channel is None:
         if len(complete) > 1:
             raise ValueError(f"{name} holds several sensors {sorted(map(str, complete))}; "
-                             "pass channel=<one of them>")
+                             "pass channel=<one of them> (notebook 07: READ_OPTIONS = "
+                             "{'channel': ...})")
         channel = next(iter(complete))
     if channel not in complete:
         raise ValueError(f"{name}: no channel {channel!r}; channels are "

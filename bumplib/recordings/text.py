@@ -312,7 +312,8 @@ def merge_duplicates(data: pd.DataFrame, name: str, on_duplicate: str = "error")
         i = int(np.flatnonzero(dup)[0])
         raise FormatError(f"{name}: duplicate time {t[i]:.6g} s at data rows {i + 1} and "
                           f"{i + 2} ({int(dup.sum())} duplicate samples in all); remove them, "
-                          'or read with on_duplicate="drop" (keep the first) or "mean"')
+                          'or read with on_duplicate="drop" (keep the first) or "mean" '
+                          "(notebook 07: READ_OPTIONS = {'on_duplicate': 'drop'})")
     if on_duplicate == "drop":
         out = data[~data.index.duplicated(keep="first")]
     else:
