@@ -80,6 +80,10 @@ def vehicle_frame(rec, forward=None, up=None, fs: float = FS) -> Step:
             f"{fwd!r} pointing forward; gravity removed; resampled to {fs:g} Hz (timestamp "
             f"jitter {1e3 * rep['jitter_s']:.2g} ms, {rep['n_gaps']} gaps, longest interval "
             f"{1e3 * rep['longest_gap_s']:.0f} ms)")
+    if rep.get("anti_alias_hz"):
+        note += (f", low-passed at {rep['anti_alias_hz']:g} Hz first so that nothing above "
+                 f"{fs / 2:g} Hz folds into the band (the file's own rate: about "
+                 f"{rep['fs_median_hz']:.0f} Hz)")
     return Step(out, note)
 
 

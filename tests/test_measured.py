@@ -213,6 +213,28 @@ def test_resample_reports_jitter_and_refuses_long_gaps():
         rec.resample(0)
 
 
+def test_resampling_a_faster_record_does_not_fold_its_vibration_into_the_band():
+    """phyphox on Android records at the sensor's rate (often 400-500 Hz): a 98 Hz engine
+    order resampled to 100 Hz by interpolation alone comes back as a 2 Hz oscillation of
+    nearly its own size (0.33 m/s² r.m.s. error here); the anti-alias low-pass removes it."""
+    rng = np.random.default_rng(3)
+    t = np.sort(np.arange(0.0, 10.0, 1 / 400) + 0.0002 * rng.standard_normal(4000))
+    body = np.sin(2 * np.pi * 1.5 * t)
+    df = pd.DataFrame({"ax": 0 * t, "ay": 0 * t,
+                       "az": G0 + body + 0.5 * np.sin(2 * np.pi * 98.0 * t),
+                       "speed": np.where(np.arange(t.size) % 400 == 0, 8.0, np.nan)},
+                      index=pd.Index(t, name="t"))
+    r = ms.Recording(df).resample(100)
+    assert r.meta["resampled_from"]["anti_alias_hz"] == pytest.approx(40.0)
+    tt = r.data.index.to_numpy()
+    err = (r.data["az"] - G0 - np.sin(2 * np.pi * 1.5 * tt)).to_numpy()[100:-100]
+    assert np.sqrt(np.mean(err ** 2)) < 0.02
+    assert r.data["speed"].dropna().eq(8.0).all()           # a column with gaps: interpolated
+    # at about the target rate nothing is filtered
+    slow = ms.Recording(df.iloc[::4]).resample(100)
+    assert slow.meta["resampled_from"]["anti_alias_hz"] is None
+
+
 def test_filter_needs_uniform_sampling():
     t = np.sort(np.random.default_rng(2).uniform(0, 5, 500))
     rec = ms.Recording(pd.DataFrame({"ax": t, "ay": t, "az": t}, index=t))

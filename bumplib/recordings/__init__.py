@@ -34,7 +34,7 @@ from .processing import (
     timing_report,
 )
 from .reading import RATE_RANGE_HZ, channels, check_plausible, read
-from .recording import MAX_GAP, Recording
+from .recording import ANTI_ALIAS_CUTOFF, ANTI_ALIAS_RATIO, MAX_GAP, Recording
 from .sidecar import (
     PROTOCOL_FIELDS,
     SIDECAR_TYPES,
@@ -54,8 +54,9 @@ from .text import (
     detect_format,
 )
 
-__all__ = ["ACC_UNITS", "BumpPassage", "CATALOG_COLUMNS", "FORMATS", "FormatError", "G0",
-           "MAX_GAP", "ON_DUPLICATE", "PROTOCOL_FIELDS", "RATE_RANGE_HZ", "Recording",
+__all__ = ["ACC_UNITS", "ANTI_ALIAS_CUTOFF", "ANTI_ALIAS_RATIO", "BumpPassage", "CATALOG_COLUMNS",
+           "FORMATS", "FormatError", "G0", "MAX_GAP", "ON_DUPLICATE", "PROTOCOL_FIELDS",
+           "RATE_RANGE_HZ", "Recording",
            "RecordingWarning", "SIDECAR_TYPES", "SOURCE_ORDER", "SPEED_UNITS",
            "SYNTHETIC_FIELDS", "TIME_UNITS", "align", "catalog", "channels", "check_plausible",
            "detect_bump", "detect_format", "estimate_gravity", "labelling_problems",

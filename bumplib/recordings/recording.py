@@ -14,6 +14,15 @@ from .processing import _axis_vector, _lowpass_uneven, _unit, estimate_gravity, 
 #: resampling refuses gaps longer than this by default (s): a bump impulse lasts ~0.1 s, so
 #: interpolating across a longer gap could invent or erase it
 MAX_GAP = 0.1
+#: a record sampled faster than this many times the target rate is low-passed before
+#: :meth:`Recording.resample` interpolates it: interpolation alone folds everything above
+#: half the target rate back into the band (a 98 Hz engine order, sampled at 400 Hz and
+#: resampled to 100 Hz, becomes a 2 Hz oscillation in the body's band)
+ANTI_ALIAS_RATIO = 1.25
+#: that low-pass (zero-phase 8th-order Butterworth, so 16th order in effect): its cut-off as a
+#: share of the target rate, 40 Hz for 100 Hz: -31 dB at the target's Nyquist frequency,
+#: -57 dB at 60 Hz (which would fold onto 40 Hz), 1 % lost at 30 Hz
+ANTI_ALIAS_CUTOFF = 0.4
 
 
 @dataclass(frozen=True)
@@ -167,8 +176,13 @@ class Recording:
         """Linear interpolation onto the uniform grid ``t = k / fs`` inside the record.
 
         NaN samples are dropped first (they count as gaps).  Refuses (ValueError) if any
-        gap between valid samples exceeds ``max_gap`` seconds.  The timing report of the
-        original samples (:func:`timing_report`) is stored in ``meta["resampled_from"]``.
+        gap between valid samples exceeds ``max_gap`` seconds.  A record sampled faster
+        than :data:`ANTI_ALIAS_RATIO` times ``fs`` is first brought onto a uniform grid at its
+        own median rate and low-passed at :data:`ANTI_ALIAS_CUTOFF` x ``fs`` (anti-aliasing;
+        a column with missing values, such as a GPS speed, is only interpolated).  The
+        timing report of the original samples (:func:`timing_report`), with the low-pass's
+        cut-off ``anti_alias_hz`` (None when none was needed), is stored in
+        ``meta["resampled_from"]``.
         """
         fs = float(fs)
         if not math.isfinite(fs) or fs <= 0:
@@ -187,12 +201,23 @@ class Recording:
                 "larger max_gap if you accept that")
         k0, k1 = math.ceil(t[0] * fs - 1e-9), math.floor(t[-1] * fs + 1e-9)
         grid = np.arange(k0, k1 + 1) / fs
+        fs_own = 1.0 / float(np.median(np.diff(t)))
+        rep = dict(rep, anti_alias_hz=None)
+        if fs_own > ANTI_ALIAS_RATIO * fs:
+            rep["anti_alias_hz"] = ANTI_ALIAS_CUTOFF * fs
+            own = t[0] + np.arange(int(math.floor((t[-1] - t[0]) * fs_own)) + 1) / fs_own
+            sos = signal.butter(8, rep["anti_alias_hz"], fs=fs_own, output="sos")
         out = {}
         for c in d.columns:
             y = d[c].to_numpy(float)
             ok = np.isfinite(y)
-            out[c] = np.interp(grid, t[ok], y[ok]) if ok.sum() >= 2 else np.full(grid.size,
-                                                                                 np.nan)
+            if ok.sum() < 2:
+                out[c] = np.full(grid.size, np.nan)
+            elif rep["anti_alias_hz"] and ok.all():
+                smooth = signal.sosfiltfilt(sos, np.interp(own, t, y))
+                out[c] = np.interp(grid, own, smooth)
+            else:
+                out[c] = np.interp(grid, t[ok], y[ok])
         df = pd.DataFrame(out, index=pd.Index(grid, name="t"))
         meta = dict(self.meta, resampled_from=rep, sample_rate_hz=fs)
         return replace(self, data=df, meta=meta)
@@ -235,4 +260,4 @@ class Recording:
         return replace(self, data=out, gravity_included=gravity)
 
 
-__all__ = ["MAX_GAP", "Recording"]
+__all__ = ["ANTI_ALIAS_CUTOFF", "ANTI_ALIAS_RATIO", "MAX_GAP", "Recording"]
