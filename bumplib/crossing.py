@@ -42,8 +42,18 @@ class Step:
         return self.note
 
 
-def load(path, **read_options) -> Step:
+def load(path, crop_s=None, **read_options) -> Step:
+    """Read ``path`` (:func:`bumplib.recordings.read` with ``read_options``), keeping only
+    ``crop_s`` = (t0, t1) (s, the file's own times) if given: the drive without the phone
+    being put down and picked up, or one crossing of several."""
     rec = recordings.read(path, **read_options)
+    if crop_s is not None:
+        t0, t1 = crop_s
+        whole = (float(rec.data.index[0]), float(rec.data.index[-1]))
+        rec = rec.crop(t0, t1)
+        if len(rec.data) < 2:
+            raise ValueError(f"crop_s = {crop_s!r} keeps no samples: the record runs from "
+                             f"t = {whole[0]:.2f} s to {whole[1]:.2f} s")
     rep = rec.timing()
     bits = [f"read {rec.meta.get('file', path)} as {rec.format!r} "
             f"({recordings.FORMATS[rec.format].split(':')[0]})",
@@ -52,6 +62,8 @@ def load(path, **read_options) -> Step:
             "gravity included" if rec.gravity_included else "gravity removed by the app",
             f"source: {rec.source}" + (" (a SYNTHETIC recording, not a measurement)"
                                         if rec.is_synthetic else "")]
+    if crop_s is not None:
+        bits.append(f"kept t = {crop_s[0]:g} s to {crop_s[1]:g} s of the file")
     for key, what in (("channel", "sensor read"), ("axis_convention", "axes"),
                       ("files_used", "files used"),
                       ("duplicates_removed", "duplicate samples removed")):
@@ -87,12 +99,33 @@ def vehicle_frame(rec, forward=None, up=None, fs: float = FS) -> Step:
     return Step(out, note)
 
 
+#: a burst this close to the record's start or end (s) may be the phone being put down or
+#: picked up, and find_crossing says so
+EDGE_S = 2.0
+
+
 def find_crossing(rec) -> Step:
+    """The strongest burst of vertical vibration (:func:`bumplib.recordings.detect_bumps`),
+    with the other bursts listed and a warning when it lies at the record's start or end."""
     recordings.require_duration(rec, 4.0, "finding the crossing")
-    bp = recordings.detect_bump(rec)
-    return Step(bp, f"strongest vertical burst from t = {bp.t_start:.2f} s to {bp.t_end:.2f} s"
-                    f" (peak {bp.peak:.3g} m/s² at {bp.t_peak:.2f} s): taken as the crossing, "
-                    "front and rear axle together")
+    bursts = recordings.detect_bumps(rec)
+    bp = max(bursts, key=lambda b: b.peak)               # the earliest of equal peaks
+    note = (f"strongest vertical burst from t = {bp.t_start:.2f} s to {bp.t_end:.2f} s (peak "
+            f"{bp.peak:.3g} m/s² at {bp.t_peak:.2f} s): taken as the crossing, front and rear "
+            "axle together")
+    others = sorted((b for b in bursts if b is not bp), key=lambda b: -b.peak)
+    if others:
+        note += (f"; {len(others)} weaker burst{'s' if len(others) > 1 else ''}: "
+                 + ", ".join(f"t = {b.t_start:.1f}-{b.t_end:.1f} s ({b.peak:.2g} m/s²)"
+                             for b in others[:5]) + ("..." if len(others) > 5 else ""))
+    t = rec.data.index if hasattr(rec, "data") else rec.index
+    ends = [where for where, gap in (("start", bp.t_start - float(t[0])),
+                                     ("end", float(t[-1]) - bp.t_end)) if gap < EDGE_S]
+    if ends:
+        note += (f"; WARNING: it lies within {EDGE_S:g} s of the record's {' and '.join(ends)}"
+                 ": if that is the phone being put down or picked up, not the bump, keep only "
+                 "the drive (CROP_S = (t0, t1) in notebook 07, or rec.crop(t0, t1))")
+    return Step(bp, note)
 
 
 def identify_car(rec, bump: dict, wheelbase: float | None = None,
@@ -222,10 +255,11 @@ class Analysis:
 
 
 def analyse(path, bump: dict, wheelbase: float | None = None, speed: float | None = None,
-            forward=None, up=None, read_options=None, identify_options=None) -> Analysis:
+            forward=None, up=None, read_options=None, identify_options=None,
+            crop_s=None) -> Analysis:
     """All the steps on one file (see the module docstring)."""
     out = Analysis()
-    out.steps["read"] = load(path, **(read_options or {}))
+    out.steps["read"] = load(path, crop_s=crop_s, **(read_options or {}))
     out.steps["frame"] = vehicle_frame(out["read"], forward=forward, up=up)
     rec = out["frame"]
     out.steps["crossing"] = find_crossing(rec)
@@ -237,5 +271,5 @@ def analyse(path, bump: dict, wheelbase: float | None = None, speed: float | Non
     return out
 
 
-__all__ = ["Analysis", "FS", "Step", "analyse", "comfort_table", "find_crossing",
+__all__ = ["Analysis", "EDGE_S", "FS", "Step", "analyse", "comfort_table", "find_crossing",
            "identify_car", "load", "quarter_car_params", "simulate_match", "vehicle_frame"]

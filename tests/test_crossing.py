@@ -181,3 +181,25 @@ def test_notebook_07_reads_one_sensor_of_a_file_that_holds_several():
     text = "\n".join(o.get("text", "") for c in nb.cells if c.cell_type == "code"
                      for o in c.outputs)
     assert "rear_axle_left" in text and "SYNTHETIC" in text
+
+
+def test_the_crossing_step_lists_the_bursts_and_warns_at_the_records_ends(drive):
+    """A real file starts and ends with the phone being put down and picked up, often harder
+    than the bump: the crossing step says which bursts it found and warns when the one it
+    took lies at an end; CROP_S (crop_s) keeps the drive."""
+    _, files, _ = drive
+    path, _ = files["phyphox.csv"]
+    rec = bl.crossing.vehicle_frame(bl.crossing.load(path).value).value
+    t = rec.data.index.to_numpy()
+    handled = rec.data.copy()
+    handled["az"] += 30.0 * np.exp(-((t - (t[-1] - 0.5)) / 0.1) ** 2)   # picked up at the end
+    step = bl.crossing.find_crossing(dataclasses.replace(rec, data=handled))
+    assert step.value.t_peak > t[-1] - 1.0
+    assert "WARNING" in step.note and "record's end" in step.note and "1 weaker burst" in step.note
+    plain = bl.crossing.find_crossing(rec)
+    assert "WARNING" not in plain.note and 2.5 < plain.value.t_start < 3.5
+    kept = bl.crossing.load(path, crop_s=(1.0, 6.0))
+    assert kept.value.data.index[0] >= 1.0 and kept.value.data.index[-1] <= 6.0
+    assert "kept t = 1 s to 6 s" in kept.note
+    with pytest.raises(ValueError, match="keeps no samples"):
+        bl.crossing.load(path, crop_s=(50.0, 60.0))

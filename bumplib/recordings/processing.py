@@ -102,15 +102,15 @@ class BumpPassage:
     peak: float
 
 
-def detect_bump(rec, channel: str = "az", window: float = 0.2, threshold: float = 4.0,
-                merge: float = 1.0) -> BumpPassage:
-    """Find the bump passage as the strongest burst of ``channel``.
+def detect_bumps(rec, channel: str = "az", window: float = 0.2, threshold: float = 4.0,
+                 merge: float = 1.0) -> list[BumpPassage]:
+    """Every burst of ``channel`` above the road's level, in time order.
 
     The channel minus its running median (2 s) gives the vibration; its running RMS over
     ``window`` s is compared with ``threshold`` × the median running RMS (the road noise
-    level).  Bursts closer than ``merge`` s (front and rear axle) form one passage; the one
-    containing the largest |a| is returned.  Raises if nothing exceeds the threshold.
-    Accepts a :class:`Recording`, a DataFrame or a Series indexed by time.
+    level).  Bursts closer than ``merge`` s (front and rear axle) form one passage, whose
+    peak is its largest |a|.  Raises if nothing exceeds the threshold.  Accepts a
+    :class:`Recording`, a DataFrame or a Series indexed by time.
     """
     s = _series(rec, channel)
     require_duration(s, 3.0, "finding the bump (a 2 s running median of the road level, "
@@ -128,17 +128,23 @@ def detect_bump(rec, channel: str = "az", window: float = 0.2, threshold: float 
     if not hot.any():
         raise ValueError(f"no bump found in {channel!r}: nothing exceeds {threshold} × the "
                          f"noise RMS {level:.3g} m/s²")
-    ipk = int(np.argmax(np.abs(v) * hot))
     idx = np.flatnonzero(hot)
     # group hot samples into bursts, merging those closer than `merge`
     breaks = np.flatnonzero(np.diff(t[idx]) > merge)
-    starts = np.concatenate([[0], breaks + 1])
-    ends = np.concatenate([breaks, [idx.size - 1]])
-    for a, b in zip(starts, ends):
-        if idx[a] <= ipk <= idx[b]:
-            return BumpPassage(float(t[idx[a]]), float(t[ipk]), float(t[idx[b]]),
-                               float(abs(v[ipk])))
-    return BumpPassage(float(t[ipk]), float(t[ipk]), float(t[ipk]), float(abs(v[ipk])))
+    out = []
+    for a, b in zip(np.concatenate([[0], breaks + 1]), np.concatenate([breaks, [idx.size - 1]])):
+        seg = idx[a:b + 1]
+        ipk = int(seg[np.argmax(np.abs(v[seg]))])        # the first of equal peaks
+        out.append(BumpPassage(float(t[idx[a]]), float(t[ipk]), float(t[idx[b]]),
+                               float(abs(v[ipk]))))
+    return out
+
+
+def detect_bump(rec, channel: str = "az", window: float = 0.2, threshold: float = 4.0,
+                merge: float = 1.0) -> BumpPassage:
+    """The bump passage: the strongest of :func:`detect_bumps` (the earliest of equal ones)."""
+    bursts = detect_bumps(rec, channel, window, threshold, merge)
+    return max(bursts, key=lambda bp: bp.peak)
 
 
 def _series(obj, column) -> pd.Series:
@@ -211,5 +217,5 @@ def require_duration(rec, seconds: float, purpose: str) -> float:
     return dur
 
 
-__all__ = ["BumpPassage", "align", "detect_bump", "estimate_gravity", "require_duration",
-           "timing_report"]
+__all__ = ["BumpPassage", "align", "detect_bump", "detect_bumps", "estimate_gravity",
+           "require_duration", "timing_report"]
