@@ -96,7 +96,46 @@ def vehicle_frame(rec, forward=None, up=None, fs: float = FS) -> Step:
         note += (f", low-passed at {rep['anti_alias_hz']:g} Hz first so that nothing above "
                  f"{fs / 2:g} Hz folds into the band (the file's own rate: about "
                  f"{rep['fs_median_hz']:.0f} Hz)")
+    moved = _largest_tilt(rec, R[2])
+    if moved is not None and moved[0] > MOVED_DEG:
+        note += (f"; WARNING: the phone moved: its vertical turned {moved[0]:.0f}° away from "
+                 f"the one used here around t = {moved[1]:.1f} s (braking or cornering tilt "
+                 f"it by less than {MOVED_DEG:g}°), so part of the record is in the wrong "
+                 "frame: keep only the part where the phone lay still (CROP_S = (t0, t1) in "
+                 "notebook 07, or rec.crop(t0, t1))")
     return Step(out, note)
+
+
+#: how far (degrees) the direction of the phone's low-passed specific force (2 s means) may
+#: turn from the vertical the frame uses before the frame step says the phone moved: a
+#: braking or cornering of 0.5 g tilts it by 27°
+MOVED_DEG = 35.0
+
+
+def _largest_tilt(rec, up, window: float = 2.0):
+    """(largest angle in degrees, its time in s) between ``up`` (phone axes) and the
+    ``window``-s mean of the specific force (the gravity channels if the file has them, else
+    the acceleration when gravity is included); None when neither is there."""
+    if {"gx", "gy", "gz"} <= set(rec.data):
+        cols = ["gx", "gy", "gz"]
+    elif rec.gravity_included:
+        cols = ["ax", "ay", "az"]
+    else:
+        return None
+    d = rec.data[cols].dropna()
+    t = d.index.to_numpy(float)
+    dt = 0.1
+    n = int(round(window / dt))
+    grid = np.arange(t[0], t[-1], dt)
+    if grid.size <= n:
+        return None
+    v = np.column_stack([np.interp(grid, t, d[c].to_numpy(float)) for c in cols])
+    mean = np.column_stack([np.convolve(v[:, j], np.ones(n) / n, mode="valid")
+                            for j in range(3)])
+    u = mean / np.linalg.norm(mean, axis=1, keepdims=True)
+    angle = np.degrees(np.arccos(np.clip(u @ np.asarray(up, float), -1.0, 1.0)))
+    i = int(np.argmax(angle))
+    return float(angle[i]), float(grid[i] + 0.5 * (n - 1) * dt)
 
 
 #: a burst this close to the record's start or end (s) may be the phone being put down or
@@ -271,5 +310,6 @@ def analyse(path, bump: dict, wheelbase: float | None = None, speed: float | Non
     return out
 
 
-__all__ = ["Analysis", "EDGE_S", "FS", "Step", "analyse", "comfort_table", "find_crossing",
-           "identify_car", "load", "quarter_car_params", "simulate_match", "vehicle_frame"]
+__all__ = ["Analysis", "EDGE_S", "FS", "MOVED_DEG", "Step", "analyse", "comfort_table",
+           "find_crossing", "identify_car", "load", "quarter_car_params", "simulate_match",
+           "vehicle_frame"]

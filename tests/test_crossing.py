@@ -203,3 +203,19 @@ def test_the_crossing_step_lists_the_bursts_and_warns_at_the_records_ends(drive)
     assert "kept t = 1 s to 6 s" in kept.note
     with pytest.raises(ValueError, match="keeps no samples"):
         bl.crossing.load(path, crop_s=(50.0, 60.0))
+
+
+def test_the_frame_step_says_when_the_phone_moved(drive):
+    """A phone that slid or was turned during the record is in the wrong frame for part of
+    it; braking and cornering tilt the specific force too, but by less."""
+    _, files, _ = drive
+    path, _ = files["phyphox.csv"]
+    raw = bl.crossing.load(path).value
+    assert "the phone moved" not in bl.crossing.vehicle_frame(raw).note
+    d = raw.data.copy()
+    after = d.index.to_numpy() > 5.0                    # turned 60° about its x axis at 5 s
+    c, s_ = np.cos(np.radians(60)), np.sin(np.radians(60))
+    y, z = d.loc[after, "ay"].to_numpy(), d.loc[after, "az"].to_numpy()
+    d.loc[after, "ay"], d.loc[after, "az"] = c * y - s_ * z, s_ * y + c * z
+    note = bl.crossing.vehicle_frame(dataclasses.replace(raw, data=d)).note
+    assert "WARNING: the phone moved" in note and "CROP_S" in note
