@@ -188,13 +188,19 @@ def test_tyre_unloading_is_that_of_the_quarter_car():
         2 * idf.tyre_unloading(f, zeta, v, bump, radius=0.0), rel=1e-6)
 
 
-def test_the_result_reports_the_accuracy_beside_the_standard_errors():
+def _model_record(v=8.0, wb=2.6, f=1.25, zeta=0.3, t_front=2.0):
+    """A record made by the identification model itself (no noise): the bump (dict), the
+    record (8 s at 100 Hz) and the Identification it was made from."""
     prof = {"shape": "1-cos", "height_m": 0.07, "length_m": 1.2}
     t = np.arange(0.0, 8.0, 0.01)
-    ident = idf.Identification(f_body_hz=1.25, zeta=0.3, speed_m_s=8.0, t_front_s=2.0,
-                               delay_s=2.6 / 8.0, amp_front=0.6, amp_rear=0.4,
-                               speed_source="given", wheelbase_m=2.6)
-    rec = idf.model_acceleration(ident, prof, t).to_frame()
+    ident = idf.Identification(f_body_hz=f, zeta=zeta, speed_m_s=v, t_front_s=t_front,
+                               delay_s=wb / v, amp_front=0.6, amp_rear=0.4,
+                               speed_source="given", wheelbase_m=wb)
+    return prof, idf.model_acceleration(ident, prof, t).to_frame(), ident
+
+
+def test_the_result_reports_the_accuracy_beside_the_standard_errors():
+    prof, rec, _ = _model_record()
     fit = idf.identify(rec, prof, wheelbase=2.6, t_bump=2.0)
     acc = idf.ACCURACY["two frequencies"]             # the default
     frame = fit.to_frame()
@@ -217,15 +223,9 @@ def test_the_result_reports_the_accuracy_beside_the_standard_errors():
 def test_identification_recovers_its_own_model_exactly():
     """The fitting machinery alone: a record made by the identification model itself (no
     noise) gives back its parameters."""
-    bump = {"shape": "1-cos", "height_m": 0.07, "length_m": 1.2}
-    prof = idf.bump_profile("1-cos", 0.07, 1.2)
-    t = np.arange(0.0, 8.0, 0.01)
-    f, zeta, v, t_f, wb = 1.25, 0.3, 8.0, 2.0, 2.6
-    ident = idf.Identification(f_body_hz=f, zeta=zeta, speed_m_s=v, t_front_s=t_f,
-                               delay_s=wb / v, amp_front=0.6, amp_rear=0.4,
-                               speed_source="given", wheelbase_m=wb)
-    y = idf.model_acceleration(ident, prof, t)
-    fit = idf.identify(y.to_frame(), bump, wheelbase=wb, t_bump=2.0)
+    f, zeta, v, wb = 1.25, 0.3, 8.0, 2.6
+    bump, rec, _ = _model_record(v=v, wb=wb, f=f, zeta=zeta)
+    fit = idf.identify(rec, bump, wheelbase=wb, t_bump=2.0)
     f_mode, z_mode = idf.body_mode(f, zeta)
     assert fit.f_body_hz == pytest.approx(f_mode, rel=2e-3)
     assert fit.zeta == pytest.approx(z_mode, rel=1e-2)
@@ -250,13 +250,9 @@ def test_the_gps_speed_is_the_crossings_not_the_approachs():
     """A driver slows from 36 to 22 km/h for the bump and speeds up after it: the speed is
     read at the crossing (bumplib.identify.GPS_WINDOW_S), not over the seconds around it
     (the median over ±3 s, used until this test was written, gives 8.0 m/s here, 33 % high)."""
-    prof = {"shape": "1-cos", "height_m": 0.07, "length_m": 1.2}
-    t = np.arange(0.0, 8.0, 0.01)
     v, wb = 6.0, 2.6
-    ident = idf.Identification(f_body_hz=1.25, zeta=0.3, speed_m_s=v, t_front_s=2.0,
-                               delay_s=wb / v, amp_front=0.6, amp_rear=0.4,
-                               speed_source="given", wheelbase_m=wb)
-    rec = idf.model_acceleration(ident, prof, t).to_frame()
+    prof, rec, _ = _model_record(v=v, wb=wb)
+    t = rec.index.to_numpy()
     # a fix every second, the speed falling to the crossing's and rising after it
     fixes = pd.Series(np.interp(t, [0.0, 2.0, 2.4, 5.0], [10.0, v, v, 10.0]), index=t)
     rec["speed"] = fixes.where(np.isclose(t % 1.0, 0.0) | np.isclose(t % 1.0, 1.0))
@@ -275,13 +271,8 @@ def test_a_speed_that_does_not_fit_the_delay_is_warned():
     car's or not the one given."""
     import warnings
 
-    prof = {"shape": "1-cos", "height_m": 0.07, "length_m": 1.2}
-    t = np.arange(0.0, 8.0, 0.01)
     v, wb = 8.0, 2.6
-    ident = idf.Identification(f_body_hz=1.25, zeta=0.3, speed_m_s=v, t_front_s=2.0,
-                               delay_s=wb / v, amp_front=0.6, amp_rear=0.4,
-                               speed_source="given", wheelbase_m=wb)
-    rec = idf.model_acceleration(ident, prof, t).to_frame()
+    prof, rec, _ = _model_record(v=v, wb=wb)
     with pytest.warns(idf.SpeedWarning, match=r"which no car has .*km/h"):
         idf.identify(rec, prof, speed=v * 3.6, t_bump=2.0)           # 28.8 "m/s"
     with pytest.warns(idf.SpeedWarning, match="the wheelbase given is 3.4 m"):
