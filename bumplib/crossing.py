@@ -303,6 +303,7 @@ def analyse(path, bump: dict, wheelbase: float | None = None, speed: float | Non
     rec = out["frame"]
     out.steps["crossing"] = find_crossing(rec)
     out.steps["identify"] = identify_car(rec, bump, wheelbase=wheelbase, speed=speed,
+                                         t_bump=out["crossing"].t_start,
                                          **(identify_options or {}))
     out.steps["model"] = simulate_match(rec, out["identify"], bump)
     m = out["model"]
