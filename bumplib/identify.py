@@ -22,7 +22,8 @@ the fit's Jacobian standard errors, the residual variance counted over the effec
 independent samples (2 ``lowpass_hz`` per second); they say how well this record pins the
 equivalent quarter car, not how far that is from the car.  ``accuracy``: the method's error
 measured on synthetic drives with known truth (:data:`ACCURACY`, :mod:`bumplib.validation`),
-2-4 times larger, and the one to quote.
+2-4 times larger, and the one to quote; given only for a crossing like those it was measured
+on (:data:`ACCURACY_DOMAIN`), else ``accuracy_not_measured`` says why not.
 
 By default (``two_frequencies=True``) the front and rear axles have their own frequencies
 (f_f, f_r): a car has two body ride modes, and where front and rear impacts separate their body
@@ -80,6 +81,15 @@ ACCURACY = {
 }
 #: the share of the development drives within ACCURACY
 ACCURACY_LEVEL = 0.9
+#: the crossings ACCURACY was measured on (the generator's draws,
+#: bumplib.synthetic.cases.identification_case): a 1-cos bump 5-10 cm high and 0.8-3 m
+#: long, crossed at 15-40 km/h (SI: m, m/s).  Outside them identify gives no accuracy, only
+#: the fit's standard errors, and says why: a slow crossing of a long bump barely sets the
+#: body swinging (at walking pace, 5 km/h, the delay and the speed are still found but the
+#: damping ratio was off by 40-77 % in three of three seeded drives), and a short, sharp
+#: bump drives the wheel and the tyre more than the quarter car's typical ones can follow.
+ACCURACY_DOMAIN = {"shape": ("1-cos",), "height_m": (0.05, 0.10), "length_m": (0.8, 3.0),
+                   "speed_m_s": (15.0 / 3.6, 40.0 / 3.6)}
 
 @dataclass(frozen=True)
 class Identification:
@@ -105,6 +115,9 @@ class Identification:
     #: the method's measured accuracy (relative, :data:`ACCURACY`) for this estimator; keys
     #: ``f_ride_mean_hz``, ``zeta`` and (speed from the impact delay only) ``speed_m_s``
     accuracy: dict = field(default_factory=dict)
+    #: why ``accuracy`` is empty, in plain words (the crossing is outside
+    #: :data:`ACCURACY_DOMAIN`, or the options are not the defaults); () when it is given
+    accuracy_not_measured: tuple = ()
     #: :func:`tyre_unloading` of the fitted quarter car over the described bump (the larger
     #: of front and rear): at or above :data:`LIFT_OFF_UNLOADING` a wheel may have left the road
     tyre_unloading: float = float("nan")
@@ -164,8 +177,9 @@ class Identification:
                      "damping ratio": "zeta", f"speed ({self.speed_source})": "speed_m_s"}
         rows = [r[:3] + ((acc[validated[r[0]]] * r[1]) if validated.get(r[0]) in acc
                          else None,) + r[3:] for r in rows]
-        df = pd.DataFrame(rows, columns=["quantity", "value", "std",
-                                         f"accuracy ({ACCURACY_LEVEL:.0%})", "unit"])
+        acc_col = f"accuracy ({ACCURACY_LEVEL:.0%})"
+        df = pd.DataFrame(rows, columns=["quantity", "value", "std", acc_col, "unit"])
+        df[["std", acc_col]] = df[["std", acc_col]].astype(float)     # None: NaN, not a value
         return df.set_index("quantity")
 
     def describe(self) -> str:
@@ -199,7 +213,39 @@ class Identification:
                      + ", ±".join(f"{100 * a[k]:.2g} % ({names[k]})" for k in names if k in a)
                      + f" in {ACCURACY_LEVEL:.0%} of them (bumplib.identify.ACCURACY), and "
                      "worse on a real car")
+        elif self.accuracy_not_measured:
+            text += ("; the ± are the fit's standard errors, which say how well this record "
+                     "pins the model, not how far it is from the car: the method's accuracy "
+                     "was not measured for a crossing like this one: "
+                     + ", ".join(self.accuracy_not_measured)
+                     + " (bumplib.identify.ACCURACY_DOMAIN)")
         return text
+
+
+def outside_accuracy_domain(bump, speed_m_s: float) -> list:
+    """Why a crossing of ``bump`` (a dict as :func:`identify` takes, or a
+    :class:`bumplib.roads.Profile`) at ``speed_m_s`` is outside :data:`ACCURACY_DOMAIN`, in
+    plain words; empty when it is inside."""
+    dom = ACCURACY_DOMAIN
+    if isinstance(bump, dict):
+        shape, height, length = bump["shape"], bump["height_m"], bump["length_m"]
+    else:
+        placed = [c for c in bump.components if hasattr(c, "shape")]
+        shape = placed[0].shape.name if len(placed) == 1 else "profile of several parts"
+        height = float(np.max(bump.height(np.linspace(*bump.extent, 401))))
+        length = bump.extent[1] - bump.extent[0]
+    why = []
+    if shape not in dom["shape"]:
+        why.append(f"a {shape} bump (measured: {', '.join(dom['shape'])})")
+    for name, value, unit, scale in (("high", height, "cm", 100), ("long", length, "m", 1),
+                                     ("speed", speed_m_s, "km/h", 3.6)):
+        key = {"high": "height_m", "long": "length_m", "speed": "speed_m_s"}[name]
+        lo, hi = dom[key]
+        if not lo * (1 - 1e-9) <= value <= hi * (1 + 1e-9):
+            what = (f"{scale * value:.3g} {unit} {name}" if name != "speed" else
+                    f"crossed at {scale * value:.3g} {unit}")
+            why.append(f"{what} (measured: {scale * lo:.3g}-{scale * hi:.3g} {unit})")
+    return why
 
 
 def impact_delay(t, y, t_bump: float, tau_range=(0.08, 1.6), hp_hz: float = 4.0) -> float:
@@ -235,6 +281,14 @@ PLAUSIBLE_WHEELBASE_M = (1.8, 4.5)
 #: given before identify warns: several times the delay fit's own error (bumplib.validation:
 #: the speed from the delay within 2.1 % in 90 % of the drives) and a phone GPS's 1-3 %
 WHEELBASE_TOLERANCE = 0.15
+
+
+#: the crossing speeds searched when the speed comes from the impact delay (m/s): walking
+#: pace over a hump (0.8 m/s, 3 km/h; a 2.7 m wheelbase then takes 3.4 s) to 108 km/h
+SEARCHED_SPEED_M_S = (0.8, 30.0)
+#: with the speed known, delays are searched up to this wheelbase / speed (s): beyond the
+#: longest plausible wheelbase, so that a wrong speed shows as an implausible one
+SEARCHED_DELAY_WHEELBASE_M = 1.25 * PLAUSIBLE_WHEELBASE_M[1]
 
 
 class SpeedWarning(UserWarning):
@@ -297,6 +351,7 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
     (s).  ``t_bump``: where to look (s); default :func:`detect_bump`.
     """
     t, y, sp_col = _prepare(rec, channel)
+    bump_spec = bump
     if isinstance(bump, dict):
         bump = bump_profile(bump["shape"], bump["height_m"], bump["length_m"],
                             ramp=bump.get("ramp_m"))
@@ -366,10 +421,12 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
     # frequencies: 90th-percentile errors 6.1-6.2 % / 15-26 % against 4.3-4.8 % / 14-18 %
     # with τ free, frequency errors up to 19 %); with τ free the validated accuracy holds
     # (tests/test_identify.py)
-    if speed is not None:
-        taus = np.exp(np.arange(np.log(0.08), np.log(1.6), 0.05))
+    if speed is not None:       # delays from a short wheelbase at speed to a long one, slowly
+        taus = np.exp(np.arange(np.log(0.08), np.log(max(1.6, SEARCHED_DELAY_WHEELBASE_M
+                                                         / speed)), 0.05))
     else:
-        taus = wheelbase / np.exp(np.arange(np.log(1.5), np.log(30.0), 0.05))
+        taus = wheelbase / np.exp(np.arange(np.log(SEARCHED_SPEED_M_S[0]),
+                                            np.log(SEARCHED_SPEED_M_S[1]), 0.05))
     t_fs = t_bump + np.arange(-0.3, 0.3001, 0.02)
     tg, obs = fit_window(t_bump - before - 0.4, t_bump + 0.4 + taus.max() + after)
     tm = np.arange(-before - 1.5, tg[-1] - t_fs.min() + 1.0, MODEL_DT)
@@ -422,7 +479,8 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
     # (at least 1.3 body periods) past the rear one
     tg, obs = fit_window(p0[-2] - before, p0[-2] + p0[-1] + after * max(1.0, 1.3 / p0[0]))
     lo_b = [0.3] + ([0.3] if two_frequencies else []) + [0.03, t_bump - 1.0, 0.05]
-    hi_b = [5.0] + ([5.0] if two_frequencies else []) + [1.5, t_bump + 1.0, 2.0]
+    hi_b = [5.0] + ([5.0] if two_frequencies else []) + [1.5, t_bump + 1.0,
+                                                         max(2.0, 1.25 * taus.max())]
 
     def fun(q):
         return residual(q, tg, obs)[0]
@@ -488,8 +546,11 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
     options = {"lowpass_hz": lowpass_hz, "patch": patch, "tyre_radius": tyre_radius,
                "before": before, "after": after}
     defaults = inspect.signature(identify).parameters
+    not_measured = outside_accuracy_domain(bump_spec, v)
     if any(value != defaults[name].default for name, value in options.items()):
-        accuracy = {}                    # measured with the default options only
+        not_measured.append("options other than the defaults (measured: the defaults)")
+    if not_measured:
+        accuracy = {}
     return Identification(
         f_body_hz=float(f_f), zeta=float(zeta), speed_m_s=float(v), t_front_s=float(t_f),
         delay_s=float(tau), amp_front=float(amp[0]), amp_rear=float(amp[1]),
@@ -498,7 +559,7 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
         residual_rms=float(np.sqrt(np.mean(res ** 2))),
         signal_rms=float(np.sqrt(np.mean(obs ** 2))), window_s=(float(tg[0]), float(tg[-1])),
         assumptions=tuple(assumptions), bump_height_given_m=float(bump_h), accuracy=accuracy,
-        tyre_unloading=unloading)
+        accuracy_not_measured=tuple(not_measured), tyre_unloading=unloading)
 
 
 def _check_speed(speed, source: str, wheelbase, tau: float) -> None:
@@ -538,8 +599,10 @@ def model_acceleration(ident: Identification, bump, t, patch: float = 0.15) -> p
 
 
 # the equivalent quarter car's names stay importable from here (bumplib.equivalent_quarter_car)
-__all__ = ["ACCURACY", "ACCURACY_LEVEL", "BUMP_SHAPES", "GPS_WINDOW_S", "LIFT_OFF_UNLOADING",
-           "MASS_RATIO", "MODEL_DT", "PLAUSIBLE_WHEELBASE_M", "TYRE_RATIO", "WHEELBASE_TOLERANCE",
-           "Identification", "SpeedWarning", "body_mode",
+__all__ = ["ACCURACY", "ACCURACY_DOMAIN", "ACCURACY_LEVEL", "BUMP_SHAPES", "GPS_WINDOW_S",
+           "LIFT_OFF_UNLOADING", "MASS_RATIO", "MODEL_DT", "PLAUSIBLE_WHEELBASE_M",
+           "SEARCHED_DELAY_WHEELBASE_M", "SEARCHED_SPEED_M_S", "TYRE_RATIO",
+           "WHEELBASE_TOLERANCE", "Identification", "SpeedWarning", "body_mode",
            "body_response", "bump_profile", "gps_speed_at", "identify", "impact_delay",
-           "model_acceleration", "quarter_car_poles", "tyre_path", "tyre_unloading"]
+           "model_acceleration", "outside_accuracy_domain", "quarter_car_poles", "tyre_path",
+           "tyre_unloading"]

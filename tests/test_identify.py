@@ -233,6 +233,45 @@ def test_identification_recovers_its_own_model_exactly():
     assert fit.amp_front == pytest.approx(0.6, rel=2e-2)
 
 
+def test_a_slow_crossing_is_found_and_given_no_accuracy():
+    """At walking pace over a hump (1.3 m/s, 4.7 km/h: the rear axle 2 s after the front)
+    the delay and the speed are found, from the delay or with the speed given.  The crossing
+    is slower than any the accuracy was measured on, so none is given, and the description
+    says why.  (Delays used to be searched up to 1.6-1.7 s only: on three seeded drives at
+    5 km/h that gave speeds 21-66 % off, without a word.)"""
+    v, wb = 1.3, 2.6
+    bump, rec, _ = _model_record(v=v, wb=wb)
+    for speed in (None, v):
+        fit = idf.identify(rec, bump, wheelbase=wb, speed=speed, t_bump=2.0)
+        assert fit.delay_s == pytest.approx(wb / v, rel=1e-2)
+        assert fit.speed_m_s == pytest.approx(v, rel=1e-2)
+        assert fit.accuracy == {}
+        assert "crossed at 4.68 km/h (measured: 15-40 km/h)" in fit.describe()
+
+
+def test_the_accuracy_is_given_only_where_it_was_measured():
+    """ACCURACY_DOMAIN is what the validation drives drew, and it holds the stored drives; a
+    bump of another shape or size gets no accuracy, and the description says why."""
+    dom = idf.ACCURACY_DOMAIN
+    assert dom["height_m"] == cases.HEIGHTS_M and dom["length_m"] == cases.LENGTHS_M
+    assert dom["speed_m_s"] == pytest.approx(tuple(s / 3.6 for s in cases.SPEEDS_KMH))
+    assert {cases.identification_case(s).bump["shape"] for s in (1000, 1001)} == \
+        set(dom["shape"])
+    speeds = val.stored_errors()["speed_m_s true"]
+    assert speeds.between(*dom["speed_m_s"]).all()
+    prof, rec, _ = _model_record()
+    assert idf.identify(rec, prof, wheelbase=2.6, t_bump=2.0).accuracy          # inside
+    assert idf.identify(rec, idf.bump_profile("1-cos", 0.07, 1.2), wheelbase=2.6,
+                        t_bump=2.0).accuracy                                   # a Profile
+    for bump, why in (({**prof, "shape": "half-sine"}, "a half-sine bump (measured: 1-cos)"),
+                      ({**prof, "height_m": 0.15}, "15 cm high (measured: 5-10 cm)"),
+                      ({**prof, "length_m": 0.4}, "0.4 m long (measured: 0.8-3 m)")):
+        fit = idf.identify(rec, bump, wheelbase=2.6, t_bump=2.0)
+        assert fit.accuracy == {} and fit.accuracy_not_measured, bump
+        assert why in fit.describe() and "not measured" in fit.describe(), fit.describe()
+        assert fit.to_frame()["accuracy (90%)"].isna().all()
+
+
 def test_gps_speed_is_used_and_the_wheelbase_estimated():
     sc = cases.identification_case(TEST_SEEDS[0])
     res = syn.simulate_all([sc])[0]

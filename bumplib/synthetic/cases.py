@@ -28,6 +28,8 @@ FOAM = dict(mount_hz=20.0, mount_zeta=0.2, loose=True)
 #: 10 cm high, 0.8 to 3 m long (the papers' bumps are 5-15 cm high)
 HEIGHTS_M = (0.05, 0.10)
 LENGTHS_M = (0.8, 3.0)
+#: the crossing speeds drawn (km/h)
+SPEEDS_KMH = (15.0, 40.0)
 
 
 def body_modes(vehicle: Vehicle, seat=(-0.55, 0.38)) -> pd.DataFrame:
@@ -84,7 +86,7 @@ def identification_case(seed: int, realistic_dampers: bool = False) -> Scenario:
                   rebound_bump_ratio=base.rebound_bump_ratio if realistic_dampers else 1.0,
                   damper_knee=base.damper_knee if realistic_dampers else 1e3,
                   jounce_clearance=0.12)
-    v = float(rng.uniform(15.0, 40.0))
+    v = float(rng.uniform(*SPEEDS_KMH))
     h = float(rng.uniform(*HEIGHTS_M))
     length = float(rng.uniform(*LENGTHS_M))
     x = float(rng.uniform(-0.6, 0.2))
