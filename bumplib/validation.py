@@ -56,23 +56,28 @@ def crossing_speed(scenario, result) -> float:
     return float(v[sel].mean())
 
 
-def identification_errors(seeds, speed_given: bool = False) -> pd.DataFrame:
+def identification_errors(seeds, speed_given: bool = False,
+                          speed_errors: tuple = ()) -> pd.DataFrame:
     """Identify every seeded crossing with each of :data:`ESTIMATORS`: one row per (estimator,
     seed) with, per quantity, the truth, the fit, the error and the fit's standard error (both
     in % of the truth and of the fit).  The speed comes from the impact delay and the
     wheelbase; with ``speed_given`` each estimator also runs with the true crossing speed
-    given as well (what a GPS without error would add), as estimator "<name>, speed given"."""
+    given as well (what a GPS without error would add), as estimator "<name>, speed given";
+    for each relative error e of ``speed_errors`` (0.03: 3 % high), with that speed x (1 + e)
+    given, as "<name>, speed given <e>" (a GPS that is off: phones' are by 1-3 %)."""
     scs = [cases.identification_case(s) for s in seeds]
-    runs = [(name, options, False) for name, options in ESTIMATORS.items()]
-    if speed_given:
-        runs += [(f"{name}, speed given", options, True) for name, options in ESTIMATORS.items()]
+    runs = [(name, options, None) for name, options in ESTIMATORS.items()]
+    for e in ((0.0,) if speed_given else ()) + tuple(speed_errors):
+        label = ", speed given" + (f" {e:+.0%}" if e else "")
+        runs += [(name + label, options, e) for name, options in ESTIMATORS.items()]
     rows = []
     for sc, res in zip(scs, syn.simulate_all(scs)):
         rec = phone_recording(sc, res)
         true = dict(cases.truth(sc.vehicle), speed_m_s=crossing_speed(sc, res))
-        for name, options, given in runs:
-            fit = idf.identify(rec, sc.bump, wheelbase=sc.vehicle.wheelbase,
-                               speed=true["speed_m_s"] if given else None, **options)
+        for name, options, error in runs:
+            given = None if error is None else true["speed_m_s"] * (1 + error)
+            fit = idf.identify(rec, sc.bump, wheelbase=sc.vehicle.wheelbase, speed=given,
+                               **options)
             got = {"f_body_hz": fit.f_ride_mean_hz, "zeta": fit.zeta,
                    "speed_m_s": fit.speed_m_s}
             row = {"estimator": name, "seed": sc.seed,

@@ -26,11 +26,13 @@ from bumplib.synthetic import cases
 TEST_SEEDS = list(val.TEST_SEEDS)
 #: the issue's bounds (relative error): body frequency, damping ratio, speed
 BOUNDS = {"f_body_hz": 0.05, "zeta": 0.20, "speed_m_s": 0.05}
+#: a phone GPS's speed is off by 1-3 %: the speed given that much low and high
+GPS_ERRORS = (-0.03, 0.03)
 
 
 @pytest.fixture(scope="module")
 def test_errors():
-    return val.identification_errors(TEST_SEEDS, speed_given=True)
+    return val.identification_errors(TEST_SEEDS, speed_given=True, speed_errors=GPS_ERRORS)
 
 
 @pytest.fixture(scope="module")
@@ -41,9 +43,11 @@ def identified(test_errors):
 
 @pytest.fixture(scope="module")
 def identified_speed_given(test_errors):
-    """Per estimator, the true crossing speed given too (a GPS without error)."""
-    return {name: test_errors.xs(f"{name}, speed given", level="estimator")
-            for name in val.ESTIMATORS}
+    """Per estimator and error of the speed given: the true crossing speed given too (a GPS
+    without error, error 0.0), and that speed 3 % low and high."""
+    return {(name, e): test_errors.xs(f"{name}, speed given" + (f" {e:+.0%}" if e else ""),
+                                      level="estimator")
+            for name in val.ESTIMATORS for e in (0.0,) + GPS_ERRORS}
 
 
 def _summary(tab):
@@ -139,16 +143,21 @@ def test_the_stated_accuracy_holds_with_the_speed_given(identified_speed_given):
     test and fresh seeds, two frequencies, 90th-percentile errors 6.1-6.2 % / 15-26 % for
     frequency / damping ratio, in the 48 development and the 48 other drives, and frequency
     errors up to 19 %; with the delay fitted 4.3-4.8 % / 14-18 %).  The accuracy measured
-    with the speed from the delay must hold here as well, in at least 18 of 24, as above.
-    Measured: 23 and 22 of 24 (frequency, damping ratio) with either estimator."""
-    for name, tab in identified_speed_given.items():
+    with the speed from the delay must hold here as well, in at least 18 of 24, as above, and
+    with the speed given 3 % low or high, as a phone's GPS may be.  Measured: 23 and 22 of 24
+    (frequency, damping ratio) with either estimator and the true speed; 3 % low, one
+    frequency 23 and 22, two frequencies 22 and 22; 3 % high, 23 and 21, 21 and 20.  (A speed
+    too high shortens the impacts, and the damping ratio comes out lower: about -2.4 % per
+    +3 %, two frequencies, on the development and test seeds 1000-1023 and 2000-2023.  The
+    GPS a phone gives is not otherwise modelled here: its lag under braking is not.)"""
+    for (name, e), tab in identified_speed_given.items():
         acc = idf.ACCURACY[name]
-        assert (tab["speed_m_s err %"].abs() < 1e-9).all()           # the speed as given
+        np.testing.assert_allclose(tab["speed_m_s err %"], 100 * e, atol=1e-9)   # as given
         for k in ("f_body_hz", "zeta"):
             inside = int((tab[f"{k} err %"].abs() <= 100 * acc[k]).sum())
-            print(f"{name}, speed given: {k} within ±{100 * acc[k]:.3g} % in {inside} of "
-                  f"{len(tab)}; max {tab[f'{k} err %'].abs().max():.3g} %")
-            assert inside >= 18, (name, k, inside)
+            print(f"{name}, speed given {e:+.0%}: {k} within ±{100 * acc[k]:.3g} % in "
+                  f"{inside} of {len(tab)}; max {tab[f'{k} err %'].abs().max():.3g} %")
+            assert inside >= 18, (name, e, k, inside)
 
 
 def test_a_wheel_that_left_the_road_is_warned(identified):
