@@ -15,7 +15,8 @@ what it found together with a plain-words ``note`` of what it found and assumed:
    :func:`bumplib.simulate` over the bump the user describes, combined for both axles and
    aligned with the recording;
 6. :func:`comfort_table` — ISO 2631-1 numbers of the recording and of the model side by side
-   (:func:`bumplib.comfort.summary`).
+   (:func:`bumplib.comfort.summary`), at the file's own rate where W_k needs it
+   (:func:`full_rate`).
 """
 from __future__ import annotations
 
@@ -263,9 +264,26 @@ def simulate_match(rec, ident, bump: dict, t_end: float | None = None) -> Step:
     return Step({"model": model_df, "shift": shift}, note)
 
 
+#: the sampling rate ISO 2631-1 asks for W_k (Hz): twice the upper end of its 0.5-80 Hz band
+ISO_FS = 160.0
+
+
+def full_rate(raw, rec, forward=None, up=None):
+    """The record to evaluate ISO 2631-1 on: ``rec`` (the vehicle frame at :data:`FS`) when
+    the file ``raw`` was recorded at FS or slower; else the vehicle frame at the file's own
+    rate (to 1 Hz), which keeps what resampling to FS filters out (above 40 Hz: an engine's
+    or a rough road's part of W_k, whose band goes to 80 Hz).  ``forward``/``up`` as for
+    :func:`vehicle_frame`."""
+    fs = round(recordings.processing.timing_report(raw.data.index)["fs_median_hz"])
+    if not fs > FS:
+        return rec
+    return vehicle_frame(raw, forward=forward, up=up, fs=float(fs)).value
+
+
 def comfort_table(rec, model_df, shift: float, window: float = 6.0) -> Step:
     """ISO 2631-1 (W_k, vertical) of the recording and of the model over the same window,
-    starting 1 s before the model's crossing."""
+    starting 1 s before the model's crossing, at the rate of ``rec`` (:func:`full_rate`
+    gives the record at the file's own rate when that is what W_k needs)."""
     t0 = shift + model_df.index[0]
     a_rec = rec.data["az"]
     a_rec = a_rec[(a_rec.index >= t0) & (a_rec.index <= t0 + window)]
@@ -273,11 +291,22 @@ def comfort_table(rec, model_df, shift: float, window: float = 6.0) -> Step:
     a_mod = comfort.resample(a_mod[(a_mod.index >= t0) & (a_mod.index <= t0 + window)],
                              1.0 / float(np.median(np.diff(a_rec.index))))
     label = "recording" + (" (synthetic)" if getattr(rec, "is_synthetic", False) else "")
+    fs = 1.0 / float(np.median(np.diff(a_rec.index)))
     tab = comfort.summary({label: a_rec, "model": a_mod}, weighting="Wk",
-                          min_fs=min(100.0, 1.0 / float(np.median(np.diff(a_rec.index)))))
+                          min_fs=min(ISO_FS, fs))
+    rep = rec.meta.get("resampled_from", {})
+    if fs >= ISO_FS:
+        how = f"evaluated at {fs:.0f} Hz, which W_k's band (to 80 Hz) needs"
+    else:
+        how = (f"evaluated at {fs:.0f} Hz: ISO asks for {ISO_FS:g} Hz for W_k, so the part "
+               f"above {rep.get('anti_alias_hz') or fs / 2:g} Hz is missed (negligible for a "
+               "body response; not for an engine's vibration")
+        if rep.get("anti_alias_hz"):
+            how += (f"; this file has about {rep['fs_median_hz']:.0f} Hz: pass "
+                    "bl.crossing.full_rate(raw, rec) to evaluate at that rate")
+        how += ")"
     return Step(tab, f"ISO 2631-1, vertical (W_k), over {window:g} s around the crossing; "
-                     "evaluated at the record's rate (ISO asks for 160 Hz for W_k: a 100 Hz "
-                     "record misses the 50-80 Hz part, negligible for a body response)")
+                     + how)
 
 
 @dataclass
@@ -307,10 +336,11 @@ def analyse(path, bump: dict, wheelbase: float | None = None, speed: float | Non
                                          **(identify_options or {}))
     out.steps["model"] = simulate_match(rec, out["identify"], bump)
     m = out["model"]
-    out.steps["comfort"] = comfort_table(rec, m["model"], m["shift"])
+    out.steps["comfort"] = comfort_table(full_rate(out["read"], rec, forward=forward, up=up),
+                                         m["model"], m["shift"])
     return out
 
 
-__all__ = ["Analysis", "EDGE_S", "FS", "MOVED_DEG", "Step", "analyse", "comfort_table",
-           "find_crossing", "identify_car", "load", "quarter_car_params", "simulate_match",
-           "vehicle_frame"]
+__all__ = ["Analysis", "EDGE_S", "FS", "ISO_FS", "MOVED_DEG", "Step", "analyse",
+           "comfort_table", "find_crossing", "full_rate", "identify_car", "load",
+           "quarter_car_params", "simulate_match", "vehicle_frame"]

@@ -219,3 +219,38 @@ def test_the_frame_step_says_when_the_phone_moved(drive):
     d.loc[after, "ay"], d.loc[after, "az"] = c * y - s_ * z, s_ * y + c * z
     note = bl.crossing.vehicle_frame(dataclasses.replace(raw, data=d)).note
     assert "WARNING: the phone moved" in note and "CROP_S" in note
+
+
+def test_comfort_is_evaluated_at_the_files_own_rate_when_it_is_faster():
+    """A 400 Hz record (phyphox on Android) is resampled to 100 Hz for the fit, low-passed at
+    40 Hz first: W_k's band goes to 80 Hz (ISO 2631-1 asks for 160 Hz), so an engine's 60 Hz
+    would be lost from a_w.  full_rate gives the vehicle frame at the file's own rate, and the
+    comfort step says at which rate it evaluated and what it missed."""
+    import pandas as pd
+
+    rng = np.random.default_rng(3)
+    t = np.sort(np.arange(0.0, 10.0, 1 / 400) + 0.0002 * rng.standard_normal(4000))
+    body, engine = 0.3 * np.sin(2 * np.pi * 1.5 * t), 1.0 * np.sin(2 * np.pi * 60.0 * t)
+    raw = bl.measured.Recording(pd.DataFrame(
+        {"ax": 0 * t, "ay": 0.3 * np.sin(2 * np.pi * 0.2 * t), "az": 9.80665 + body + engine},
+        index=pd.Index(t, name="t")))
+    rec = bl.crossing.vehicle_frame(raw, forward="+y").value
+    full = bl.crossing.full_rate(raw, rec, forward="+y")
+    assert np.diff(full.data.index).mean() == pytest.approx(1 / 400)
+    assert bl.crossing.full_rate(raw.resample(100), rec) is rec          # nothing faster
+    model = pd.DataFrame({"az": np.zeros(6001)}, index=pd.Index(np.arange(6001) / 1000,
+                                                                name="t"))
+    w_body, w_engine = np.abs(bl.comfort.weighting("Wk", np.array([1.5, 60.0])))
+    a_w = {}
+    for name, r in (("100 Hz", rec), ("400 Hz", full)):
+        step = bl.crossing.comfort_table(r, model, shift=2.0)
+        a_w[name] = step.value["a_w (m/s²)"].iloc[0]
+        print(name, a_w[name], step.note)
+    # (1.8 % low: the interpolation onto a uniform grid through the jitter loses a little
+    # of the 60 Hz)
+    assert a_w["400 Hz"] == pytest.approx(np.hypot(0.3 * w_body, w_engine) / np.sqrt(2),
+                                          rel=0.03)
+    assert a_w["100 Hz"] == pytest.approx(0.3 * w_body / np.sqrt(2), rel=0.05)  # engine lost
+    note = bl.crossing.comfort_table(rec, model, shift=2.0).note
+    assert "above 40 Hz is missed" in note and "full_rate(raw, rec)" in note
+    assert "evaluated at 400 Hz" in bl.crossing.comfort_table(full, model, shift=2.0).note
