@@ -248,33 +248,6 @@ def outside_accuracy_domain(bump, speed_m_s: float) -> list:
     return why
 
 
-def impact_delay(t, y, t_bump: float, tau_range=(0.08, 1.6), hp_hz: float = 4.0) -> float:
-    """Delay (s) between the front- and rear-axle impacts: the lag of the largest
-    autocorrelation, within ``tau_range``, of the envelope of the signal above ``hp_hz``
-    (the impacts are sharp; the body's slow response is not) around ``t_bump``."""
-    fs = 1 / float(t[1] - t[0])
-    sos = signal.butter(4, hp_hz, "highpass", fs=fs, output="sos")
-    sel = (t >= t_bump - 0.5) & (t <= t_bump + tau_range[1] + 1.0)
-    e = np.abs(signal.sosfiltfilt(sos, y)[sel])
-    n = max(1, int(round(0.03 * fs)))
-    e = np.convolve(e, np.ones(n) / n, mode="same")
-    e = e - np.median(e)
-    ac = signal.correlate(e, e, mode="full", method="direct")[e.size - 1:]
-    lags = np.arange(ac.size) / fs
-    # beyond the main lobe (one impact's own width): from the first minimum on
-    first_min = int(np.argmax(np.diff(ac) > 0)) if (np.diff(ac) > 0).any() else 0
-    ok = (lags >= max(tau_range[0], lags[first_min])) & (lags <= tau_range[1])
-    if not ok.any():
-        raise ValueError(f"the record around the bump is too short for delays up to "
-                         f"{tau_range[1]:.2f} s")
-    k = int(np.flatnonzero(ok)[np.argmax(ac[ok])])
-    if 0 < k < ac.size - 1:                                  # parabolic refinement
-        d = ac[k - 1] - 2 * ac[k] + ac[k + 1]
-        if d < 0:
-            return float(lags[k] + 0.5 * (ac[k - 1] - ac[k + 1]) / d / fs)
-    return float(lags[k])
-
-
 #: the wheelbases cars and vans have (m): a city car's 1.8 m to a long van's 4.5 m
 PLAUSIBLE_WHEELBASE_M = (1.8, 4.5)
 #: how far the wheelbase implied by a known speed and the fitted delay may be from the one
@@ -603,6 +576,6 @@ __all__ = ["ACCURACY", "ACCURACY_DOMAIN", "ACCURACY_LEVEL", "BUMP_SHAPES", "GPS_
            "LIFT_OFF_UNLOADING", "MASS_RATIO", "MODEL_DT", "PLAUSIBLE_WHEELBASE_M",
            "SEARCHED_DELAY_WHEELBASE_M", "SEARCHED_SPEED_M_S", "TYRE_RATIO",
            "WHEELBASE_TOLERANCE", "Identification", "SpeedWarning", "body_mode",
-           "body_response", "bump_profile", "gps_speed_at", "identify", "impact_delay",
+           "body_response", "bump_profile", "gps_speed_at", "identify",
            "model_acceleration", "outside_accuracy_domain", "quarter_car_poles", "tyre_path",
            "tyre_unloading"]

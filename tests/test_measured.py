@@ -179,6 +179,23 @@ def test_to_vehicle_frame_recovers_a_known_mount():
     np.testing.assert_allclose(R @ R.T, np.eye(3), atol=1e-6)
 
 
+def test_a_record_without_horizontal_motion_needs_the_forward_axis():
+    """Nothing horizontal to take the forward direction from (a record made standing
+    still, or a synthetic one): the forward axis given decides, and without it the error
+    says to give it (it used to be "cannot normalise the forward axis vector [0. 0. 0.]")."""
+    t = np.arange(0.0, 10.0, 0.01)
+    tilted = rotation(0.0, math.radians(-10), 0.0)
+    A = np.column_stack([0 * t, 0 * t, G0 + np.sin(2 * np.pi * 1.5 * t)]) @ tilted
+    rec = ms.Recording(pd.DataFrame(A, columns=["ax", "ay", "az"], index=pd.Index(t, name="t")))
+    veh = rec.to_vehicle_frame(forward="+y")
+    R = np.array(veh.meta["rotation"])
+    assert veh.meta["frame_method"] == "forward hint"
+    assert R[0] @ np.array([0.0, 1.0, 0.0]) > 0.98            # x along the phone's +y
+    np.testing.assert_allclose(R @ R.T, np.eye(3), atol=1e-5)      # stored to 6 digits
+    with pytest.raises(ValueError, match="no horizontal acceleration.*forward="):
+        rec.to_vehicle_frame()
+
+
 def test_estimate_gravity_uses_the_quiet_stretch():
     t, Av = vehicle_signal()
     df = pd.DataFrame(Av, columns=["ax", "ay", "az"], index=t)

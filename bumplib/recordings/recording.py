@@ -127,11 +127,21 @@ class Recording:
         cov = horiz.T @ horiz
         w, v = np.linalg.eigh(cov)
         ex = v[:, -1] - (v[:, -1] @ ez) * ez
-        ex = _unit(ex, "forward axis")
         dominance = float(w[-1] / max(w[-2], 1e-300))
         method = "principal horizontal axis"
         if forward is None and self.meta.get("forward_axis"):
             forward = self.meta["forward_axis"]
+        # no horizontal motion at all, beyond round-off (a phone's noise alone is ~0.01 m/s²)
+        flat = not np.linalg.norm(ex) > 1e-6 or not math.sqrt(max(w[-1], 0.0) / len(A)) > 1e-6
+        if flat and forward is None:
+            raise ValueError("the record has no horizontal acceleration to find the car's "
+                             "forward direction from (was it made standing still?): pass "
+                             "forward=, the phone axis that pointed forward, e.g. '+y' "
+                             "(FORWARD in notebook 07)")
+        if flat:
+            ex = np.eye(3)[int(np.argmin(np.abs(ez)))]     # any horizontal: the hint decides
+            ex, dominance = ex - (ex @ ez) * ez, 0.0
+        ex = _unit(ex, "forward axis")
         if forward is not None:
             fwd = _axis_vector(forward)
             fwd_h = _unit(fwd - (fwd @ ez) * ez, "forward")
