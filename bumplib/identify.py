@@ -23,7 +23,8 @@ independent samples (2 ``lowpass_hz`` per second); they say how well this record
 equivalent quarter car, not how far that is from the car.  ``accuracy``: the method's error
 measured on synthetic drives with known truth (:data:`ACCURACY`, :mod:`bumplib.validation`),
 2-4 times larger, and the one to quote; given only for a crossing like those it was measured
-on (:data:`ACCURACY_DOMAIN`), else ``accuracy_not_measured`` says why not.
+on (:data:`ACCURACIES`: gentle 1-cos bumps, and speed bumps and humps), else
+``accuracy_not_measured`` says why not.
 
 By default (``two_frequencies=True``) the front and rear axles have their own frequencies
 (f_f, f_r): a car has two body ride modes, and where front and rear impacts separate their body
@@ -83,13 +84,35 @@ ACCURACY = {
 ACCURACY_LEVEL = 0.9
 #: the crossings ACCURACY was measured on (the generator's draws,
 #: bumplib.synthetic.cases.identification_case): a 1-cos bump 5-10 cm high and 0.8-3 m
-#: long, crossed at 15-40 km/h (SI: m, m/s).  Outside them identify gives no accuracy, only
-#: the fit's standard errors, and says why: a slow crossing of a long bump barely sets the
-#: body swinging (at walking pace, 5 km/h, the delay and the speed are still found but the
-#: damping ratio was off by 40-77 % in three of three seeded drives), and a short, sharp
-#: bump drives the wheel and the tyre more than the quarter car's typical ones can follow.
+#: long, crossed at 15-40 km/h (SI: m, m/s).  Outside them identify gives the accuracy of the
+#: wider ACCURACY_BUMPS_DOMAIN, and outside that none, only the fit's standard errors, and
+#: says why: at walking pace (5 km/h) the body barely swings (the delay and the speed were
+#: still found on three seeded drives, the damping ratio was off by 28-77 %), and a bump
+#: shorter, higher or of another shape was not tried.
 ACCURACY_DOMAIN = {"shape": ("1-cos",), "height_m": (0.05, 0.10), "length_m": (0.8, 3.0),
                    "speed_m_s": (15.0 / 3.6, 40.0 / 3.6)}
+#: The same for the speed bumps and humps people cross: the 90th percentile of the errors on
+#: 48 other development drives (bumplib.validation: bumplib.synthetic.cases.bump_case, seeds
+#: 4000-4047, data/validation/identify_errors_bumps.csv; coverage in tests/test_identify.py),
+#: the same cars and phones over four shapes of bump (ACCURACY_BUMPS_DOMAIN).  Larger: a slow
+#: crossing of a bump longer than the wheelbase runs the two axle impacts into each other
+#: (one drive, 9 km/h over 3.5 m, had its speed 3.8 times too high), and a high bump at speed
+#: lifts a wheel.  Here one frequency was the better estimator; the default stays the one
+#: chosen on the gentle bumps.
+ACCURACY_BUMPS = {
+    "one frequency": {"f_body_hz": 0.06194, "zeta": 0.1754, "speed_m_s": 0.02533},
+    "two frequencies": {"f_body_hz": 0.07894, "zeta": 0.2170, "speed_m_s": 0.03298},
+}
+#: the crossings ACCURACY_BUMPS was measured on: four shapes, 5-12 cm high, 0.3-4 m long,
+#: 8-40 km/h (bumplib.synthetic.cases.bump_case; SI units)
+ACCURACY_BUMPS_DOMAIN = {"shape": ("1-cos", "half-sine", "trapezoid", "circular arc"),
+                         "height_m": (0.05, 0.12), "length_m": (0.3, 4.0),
+                         "speed_m_s": (8.0 / 3.6, 40.0 / 3.6)}
+#: the measured accuracies, the narrowest domain first: identify gives the first whose domain
+#: holds the crossing (label, name in this module, accuracy, domain)
+ACCURACIES = (("gentle 1-cos bumps", "ACCURACY", ACCURACY, ACCURACY_DOMAIN),
+              ("speed bumps and humps", "ACCURACY_BUMPS", ACCURACY_BUMPS,
+               ACCURACY_BUMPS_DOMAIN))
 
 @dataclass(frozen=True)
 class Identification:
@@ -115,9 +138,12 @@ class Identification:
     #: the method's measured accuracy (relative, :data:`ACCURACY`) for this estimator; keys
     #: ``f_ride_mean_hz``, ``zeta`` and (speed from the impact delay only) ``speed_m_s``
     accuracy: dict = field(default_factory=dict)
-    #: why ``accuracy`` is empty, in plain words (the crossing is outside
-    #: :data:`ACCURACY_DOMAIN`, or the options are not the defaults); () when it is given
+    #: why ``accuracy`` is empty, in plain words (the crossing is outside every domain of
+    #: :data:`ACCURACIES`, or the options are not the defaults); () when it is given
     accuracy_not_measured: tuple = ()
+    #: which measured accuracy ``accuracy`` is (:data:`ACCURACIES`), e.g.
+    #: "bumplib.identify.ACCURACY, gentle 1-cos bumps"
+    accuracy_source: str = ""
     #: :func:`tyre_unloading` of the fitted quarter car over the described bump (the larger
     #: of front and rear): at or above :data:`LIFT_OFF_UNLOADING` a wheel may have left the road
     tyre_unloading: float = float("nan")
@@ -211,22 +237,22 @@ class Identification:
             text += ("; the ± are the fit's standard errors: the method's own accuracy, "
                      "measured on synthetic drives with known truth, is ±"
                      + ", ±".join(f"{100 * a[k]:.2g} % ({names[k]})" for k in names if k in a)
-                     + f" in {ACCURACY_LEVEL:.0%} of them (bumplib.identify.ACCURACY), and "
+                     + f" in {ACCURACY_LEVEL:.0%} of them ({self.accuracy_source}), and "
                      "worse on a real car")
         elif self.accuracy_not_measured:
             text += ("; the ± are the fit's standard errors, which say how well this record "
                      "pins the model, not how far it is from the car: the method's accuracy "
                      "was not measured for a crossing like this one: "
                      + ", ".join(self.accuracy_not_measured)
-                     + " (bumplib.identify.ACCURACY_DOMAIN)")
+                     + " (bumplib.identify.ACCURACIES)")
         return text
 
 
-def outside_accuracy_domain(bump, speed_m_s: float) -> list:
+def outside_accuracy_domain(bump, speed_m_s: float, dom: dict = ACCURACY_DOMAIN) -> list:
     """Why a crossing of ``bump`` (a dict as :func:`identify` takes, or a
-    :class:`bumplib.roads.Profile`) at ``speed_m_s`` is outside :data:`ACCURACY_DOMAIN`, in
-    plain words; empty when it is inside."""
-    dom = ACCURACY_DOMAIN
+    :class:`bumplib.roads.Profile`) at ``speed_m_s`` is outside the domain ``dom``
+    (:data:`ACCURACY_DOMAIN`, :data:`ACCURACY_BUMPS_DOMAIN`), in plain words; empty when it
+    is inside."""
     if isinstance(bump, dict):
         shape, height, length = bump["shape"], bump["height_m"], bump["length_m"]
     else:
@@ -512,18 +538,22 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
                            f"{speed * tau:.3g} m ± {speed * std['delay_s']:.2g} "
                            f"(given {wheelbase:g} m)")
     _check_speed(speed, source, wheelbase, tau)
-    acc = ACCURACY["two frequencies" if two_frequencies else "one frequency"]
-    accuracy = {"f_ride_mean_hz": acc["f_body_hz"], "zeta": acc["zeta"]}
-    if speed is None:
-        accuracy["speed_m_s"] = acc["speed_m_s"]
+    accuracy, accuracy_source, not_measured = {}, "", []
+    for label, name, table, domain in ACCURACIES:      # the narrowest domain that holds it
+        not_measured = outside_accuracy_domain(bump_spec, v, domain)
+        if not not_measured:
+            acc = table["two frequencies" if two_frequencies else "one frequency"]
+            accuracy = {"f_ride_mean_hz": acc["f_body_hz"], "zeta": acc["zeta"]}
+            if speed is None:
+                accuracy["speed_m_s"] = acc["speed_m_s"]
+            accuracy_source = f"bumplib.identify.{name}, {label}"
+            break
     options = {"lowpass_hz": lowpass_hz, "patch": patch, "tyre_radius": tyre_radius,
                "before": before, "after": after}
     defaults = inspect.signature(identify).parameters
-    not_measured = outside_accuracy_domain(bump_spec, v)
     if any(value != defaults[name].default for name, value in options.items()):
         not_measured.append("options other than the defaults (measured: the defaults)")
-    if not_measured:
-        accuracy = {}
+        accuracy, accuracy_source = {}, ""
     return Identification(
         f_body_hz=float(f_f), zeta=float(zeta), speed_m_s=float(v), t_front_s=float(t_f),
         delay_s=float(tau), amp_front=float(amp[0]), amp_rear=float(amp[1]),
@@ -532,7 +562,8 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
         residual_rms=float(np.sqrt(np.mean(res ** 2))),
         signal_rms=float(np.sqrt(np.mean(obs ** 2))), window_s=(float(tg[0]), float(tg[-1])),
         assumptions=tuple(assumptions), bump_height_given_m=float(bump_h), accuracy=accuracy,
-        accuracy_not_measured=tuple(not_measured), tyre_unloading=unloading)
+        accuracy_not_measured=tuple(not_measured), accuracy_source=accuracy_source,
+        tyre_unloading=unloading)
 
 
 def _check_speed(speed, source: str, wheelbase, tau: float) -> None:
@@ -572,7 +603,8 @@ def model_acceleration(ident: Identification, bump, t, patch: float = 0.15) -> p
 
 
 # the equivalent quarter car's names stay importable from here (bumplib.equivalent_quarter_car)
-__all__ = ["ACCURACY", "ACCURACY_DOMAIN", "ACCURACY_LEVEL", "BUMP_SHAPES", "GPS_WINDOW_S",
+__all__ = ["ACCURACIES", "ACCURACY", "ACCURACY_BUMPS", "ACCURACY_BUMPS_DOMAIN",
+           "ACCURACY_DOMAIN", "ACCURACY_LEVEL", "BUMP_SHAPES", "GPS_WINDOW_S",
            "LIFT_OFF_UNLOADING", "MASS_RATIO", "MODEL_DT", "PLAUSIBLE_WHEELBASE_M",
            "SEARCHED_DELAY_WHEELBASE_M", "SEARCHED_SPEED_M_S", "TYRE_RATIO",
            "WHEELBASE_TOLERANCE", "Identification", "SpeedWarning", "body_mode",

@@ -13,6 +13,11 @@ Three sets of seeds, each with one use (tests/test_identify.py):
   (stored, one row per seed and estimator, in ``data/validation/identify_errors.csv``);
 - :data:`TEST_SEEDS` — the test's bounds and the coverage of that accuracy;
 - 3000-3023 — run once, after both were fixed (reported, not asserted).
+
+A second, wider set, for the speed bumps and humps people cross
+(:func:`bumplib.synthetic.cases.bump_case`: four shapes, 5-12 cm, 0.3-4 m, 8-40 km/h),
+gives :data:`bumplib.identify.ACCURACY_BUMPS`: :data:`BUMP_DEVELOPMENT_SEEDS` (errors in
+:data:`BUMP_ERRORS_CSV`) and :data:`BUMP_TEST_SEEDS` for its coverage.
 """
 from __future__ import annotations
 
@@ -36,6 +41,11 @@ ESTIMATORS = {"one frequency": {"two_frequencies": False},
 QUANTITIES = ("f_body_hz", "zeta", "speed_m_s")
 #: per-seed errors on the development seeds, the source of bumplib.identify.ACCURACY
 ERRORS_CSV = data_dir() / "validation" / "identify_errors.csv"
+#: the speed bumps and humps (bumplib.synthetic.cases.bump_case): development seeds, the
+#: source of bumplib.identify.ACCURACY_BUMPS, their stored errors, and the test's seeds
+BUMP_DEVELOPMENT_SEEDS = tuple(range(4000, 4048))
+BUMP_ERRORS_CSV = data_dir() / "validation" / "identify_errors_bumps.csv"
+BUMP_TEST_SEEDS = tuple(range(5000, 5024))
 
 
 def phone_recording(scenario, result) -> ms.Recording:
@@ -56,16 +66,18 @@ def crossing_speed(scenario, result) -> float:
     return float(v[sel].mean())
 
 
-def identification_errors(seeds, speed_given: bool = False,
-                          speed_errors: tuple = ()) -> pd.DataFrame:
+def identification_errors(seeds, speed_given: bool = False, speed_errors: tuple = (),
+                          case=cases.identification_case) -> pd.DataFrame:
     """Identify every seeded crossing with each of :data:`ESTIMATORS`: one row per (estimator,
     seed) with, per quantity, the truth, the fit, the error and the fit's standard error (both
     in % of the truth and of the fit).  The speed comes from the impact delay and the
     wheelbase; with ``speed_given`` each estimator also runs with the true crossing speed
     given as well (what a GPS without error would add), as estimator "<name>, speed given";
     for each relative error e of ``speed_errors`` (0.03: 3 % high), with that speed x (1 + e)
-    given, as "<name>, speed given <e>" (a GPS that is off: phones' are by 1-3 %)."""
-    scs = [cases.identification_case(s) for s in seeds]
+    given, as "<name>, speed given <e>" (a GPS that is off: phones' are by 1-3 %).  ``case``:
+    the seeded crossings (:func:`bumplib.synthetic.cases.identification_case` or
+    :func:`~bumplib.synthetic.cases.bump_case`)."""
+    scs = [case(s) for s in seeds]
     runs = [(name, options, None) for name, options in ESTIMATORS.items()]
     for e in ((0.0,) if speed_given else ()) + tuple(speed_errors):
         label = ", speed given" + (f" {e:+.0%}" if e else "")
@@ -105,23 +117,35 @@ def accuracy(errors: pd.DataFrame, level: float = 0.9) -> dict:
     return out
 
 
-def stored_errors() -> pd.DataFrame:
-    """The development seeds' errors as stored in :data:`ERRORS_CSV`."""
-    return pd.read_csv(ERRORS_CSV, comment="#").set_index(["estimator", "seed"]).sort_index()
+def stored_errors(path=ERRORS_CSV) -> pd.DataFrame:
+    """The development seeds' errors as stored in ``path`` (:data:`ERRORS_CSV`, or
+    :data:`BUMP_ERRORS_CSV`)."""
+    return pd.read_csv(path, comment="#").set_index(["estimator", "seed"]).sort_index()
+
+
+#: what write_errors writes, per file: the seeds, the crossings and what they are the source of
+_STORED = {ERRORS_CSV: (DEVELOPMENT_SEEDS, cases.identification_case, "identify.ACCURACY"),
+           BUMP_ERRORS_CSV: (BUMP_DEVELOPMENT_SEEDS, cases.bump_case,
+                             "identify.ACCURACY_BUMPS")}
 
 
 def write_errors(path=ERRORS_CSV) -> pd.DataFrame:
-    """Recompute the development seeds' errors and write them to ``path`` (about a minute);
-    then copy :func:`accuracy` of them into :data:`bumplib.identify.ACCURACY`."""
-    tab = identification_errors(DEVELOPMENT_SEEDS)
+    """Recompute the development seeds' errors of ``path`` (:data:`ERRORS_CSV` or
+    :data:`BUMP_ERRORS_CSV`) and write them there (about a minute); then copy
+    :func:`accuracy` of them into :data:`bumplib.identify.ACCURACY` (or ``ACCURACY_BUMPS``)."""
+    seeds, case, target = _STORED[path]
+    tab = identification_errors(seeds, case=case)
     path.parent.mkdir(parents=True, exist_ok=True)
     with files.replacing(path) as fh:              # atomic: the old table or the new one
-        fh.write("# Errors of bumplib.identify.identify on the synthetic development seeds "
-                 "(bumplib.validation.write_errors); % of the truth\n")
+        fh.write(f"# Errors of bumplib.identify.identify on the synthetic development seeds "
+                 f"{seeds[0]}-{seeds[-1]} of bumplib.synthetic.cases.{case.__name__}, the "
+                 f"source of bumplib.{target} (bumplib.validation.write_errors); % of the "
+                 "truth\n")
         tab.to_csv(fh, float_format="%.6g", lineterminator="\n")
     return tab
 
 
-__all__ = ["DEVELOPMENT_SEEDS", "ERRORS_CSV", "ESTIMATORS", "QUANTITIES", "TEST_SEEDS",
+__all__ = ["BUMP_DEVELOPMENT_SEEDS", "BUMP_ERRORS_CSV", "BUMP_TEST_SEEDS", "DEVELOPMENT_SEEDS",
+           "ERRORS_CSV", "ESTIMATORS", "QUANTITIES", "TEST_SEEDS",
            "accuracy", "crossing_speed", "identification_errors", "phone_recording",
            "stored_errors", "write_errors"]

@@ -109,17 +109,25 @@ def test_identification_recovers_frequency_damping_and_speed(identified):
             assert errs[k].median() <= 100 * BOUNDS[k], (name, k)
 
 
-def test_the_stated_accuracy_is_that_of_the_development_drives():
-    """identify.ACCURACY is the 90th percentile of the errors stored for the development
-    seeds, and the stored errors are those identify gives now (two seeds recomputed: if the
-    method changes, run bumplib.validation.write_errors and update ACCURACY)."""
-    stored = val.stored_errors()
+STORED = {"gentle": (val.ERRORS_CSV, val.DEVELOPMENT_SEEDS, idf.ACCURACY,
+                     cases.identification_case),
+          "bumps": (val.BUMP_ERRORS_CSV, val.BUMP_DEVELOPMENT_SEEDS, idf.ACCURACY_BUMPS,
+                    cases.bump_case)}
+
+
+@pytest.mark.parametrize("which", STORED)
+def test_the_stated_accuracy_is_that_of_the_development_drives(which):
+    """identify.ACCURACY (ACCURACY_BUMPS) is the 90th percentile of the errors stored for the
+    development seeds, and the stored errors are those identify gives now (two seeds
+    recomputed: if the method changes, run bumplib.validation.write_errors and update them)."""
+    path, seeds, accuracy, case = STORED[which]
+    stored = val.stored_errors(path)
     for name in val.ESTIMATORS:
-        assert stored.xs(name, level="estimator").index.tolist() == list(val.DEVELOPMENT_SEEDS)
+        assert stored.xs(name, level="estimator").index.tolist() == list(seeds)
     got = val.accuracy(stored, idf.ACCURACY_LEVEL)
-    for name, acc in idf.ACCURACY.items():
+    for name, acc in accuracy.items():
         assert acc == pytest.approx(got[name], rel=1e-3), name
-    now = val.identification_errors([1000, 1001])
+    now = val.identification_errors(list(seeds[:2]), case=case)
     cols = [f"{k} err %" for k in val.QUANTITIES]
     np.testing.assert_allclose(now[cols].to_numpy(), stored.loc[now.index, cols].to_numpy(),
                                rtol=0, atol=0.05)
@@ -131,6 +139,22 @@ def test_the_stated_accuracy_covers_the_test_drives(identified):
     with probability below 1 % if the 90 % were right)."""
     for name, tab in identified.items():
         acc = idf.ACCURACY[name]
+        for k in val.QUANTITIES:
+            inside = int((tab[f"{k} err %"].abs() <= 100 * acc[k]).sum())
+            print(f"{name}: {k} within ±{100 * acc[k]:.3g} % in {inside} of {len(tab)}")
+            assert inside >= 18, (name, k, inside)
+
+
+def test_the_bumps_accuracy_covers_its_test_drives():
+    """The same for the speed bumps and humps (ACCURACY_BUMPS, cases.bump_case): on 24 seeds it
+    was not measured on, run once after it was fixed, within it in at least 18 of 24 per
+    quantity and estimator.  Measured (that one run): one frequency 20 / 20 / 21 of 24 within
+    the frequency / damping ratio / speed accuracy, two frequencies 21 / 22 / 23."""
+    errors = val.identification_errors(val.BUMP_TEST_SEEDS, case=cases.bump_case)
+    with pd.option_context("display.width", 200, "display.max_columns", 20):
+        print(errors[[f"{k} err %" for k in val.QUANTITIES] + ["warned"]].round(2))
+    for name in val.ESTIMATORS:
+        tab, acc = errors.xs(name, level="estimator"), idf.ACCURACY_BUMPS[name]
         for k in val.QUANTITIES:
             inside = int((tab[f"{k} err %"].abs() <= 100 * acc[k]).sum())
             print(f"{name}: {k} within ±{100 * acc[k]:.3g} % in {inside} of {len(tab)}")
@@ -255,26 +279,39 @@ def test_a_slow_crossing_is_found_and_given_no_accuracy():
         assert fit.delay_s == pytest.approx(wb / v, rel=1e-2)
         assert fit.speed_m_s == pytest.approx(v, rel=1e-2)
         assert fit.accuracy == {}
-        assert "crossed at 4.68 km/h (measured: 15-40 km/h)" in fit.describe()
+        assert "crossed at 4.68 km/h (measured: 8-40 km/h)" in fit.describe()
 
 
 def test_the_accuracy_is_given_only_where_it_was_measured():
-    """ACCURACY_DOMAIN is what the validation drives drew, and it holds the stored drives; a
-    bump of another shape or size gets no accuracy, and the description says why."""
-    dom = idf.ACCURACY_DOMAIN
-    assert dom["height_m"] == cases.HEIGHTS_M and dom["length_m"] == cases.LENGTHS_M
-    assert dom["speed_m_s"] == pytest.approx(tuple(s / 3.6 for s in cases.SPEEDS_KMH))
-    assert {cases.identification_case(s).bump["shape"] for s in (1000, 1001)} == \
-        set(dom["shape"])
-    speeds = val.stored_errors()["speed_m_s true"]
-    assert speeds.between(*dom["speed_m_s"]).all()
+    """Each domain of ACCURACIES is what its validation drives drew, and holds the stored
+    drives; a crossing gets the accuracy of the narrowest domain that holds it, and outside
+    them all none, and the description says why."""
+    for dom, heights, lengths, speeds, case in (
+            (idf.ACCURACY_DOMAIN, cases.HEIGHTS_M, cases.LENGTHS_M, cases.SPEEDS_KMH,
+             cases.identification_case),
+            (idf.ACCURACY_BUMPS_DOMAIN, cases.BUMP_CASE_HEIGHTS_M, cases.BUMP_CASE_LENGTHS_M,
+             cases.BUMP_CASE_SPEEDS_KMH, cases.bump_case)):
+        assert dom["height_m"] == heights and dom["length_m"] == lengths
+        assert dom["speed_m_s"] == pytest.approx(tuple(s / 3.6 for s in speeds))
+        assert {case(s).bump["shape"] for s in range(1000, 1040)} == set(dom["shape"])
+    for path, seeds, _, case in STORED.values():
+        dom = idf.ACCURACY_DOMAIN if case is cases.identification_case else \
+            idf.ACCURACY_BUMPS_DOMAIN
+        for s in seeds[:8]:
+            sc = case(s)
+            assert not idf.outside_accuracy_domain(sc.bump, sc.speed_kmh / 3.6, dom), s
     prof, rec, _ = _model_record()
-    assert idf.identify(rec, prof, wheelbase=2.6, t_bump=2.0).accuracy          # inside
+    gentle = "bumplib.identify.ACCURACY, gentle 1-cos bumps"
+    assert idf.identify(rec, prof, wheelbase=2.6, t_bump=2.0).accuracy_source == gentle
     assert idf.identify(rec, idf.bump_profile("1-cos", 0.07, 1.2), wheelbase=2.6,
-                        t_bump=2.0).accuracy                                   # a Profile
-    for bump, why in (({**prof, "shape": "half-sine"}, "a half-sine bump (measured: 1-cos)"),
-                      ({**prof, "height_m": 0.15}, "15 cm high (measured: 5-10 cm)"),
-                      ({**prof, "length_m": 0.4}, "0.4 m long (measured: 0.8-3 m)")):
+                        t_bump=2.0).accuracy_source == gentle                  # a Profile
+    bumps = idf.identify(rec, {**prof, "shape": "half-sine"}, wheelbase=2.6, t_bump=2.0)
+    assert bumps.accuracy_source == "bumplib.identify.ACCURACY_BUMPS, speed bumps and humps"
+    assert bumps.accuracy["zeta"] == idf.ACCURACY_BUMPS["two frequencies"]["zeta"]
+    assert "ACCURACY_BUMPS" in bumps.describe()
+    for bump, why in (({**prof, "shape": "rectangle"}, "a rectangle bump (measured: 1-cos, "),
+                      ({**prof, "height_m": 0.15}, "15 cm high (measured: 5-12 cm)"),
+                      ({**prof, "length_m": 0.2}, "0.2 m long (measured: 0.3-4 m)")):
         fit = idf.identify(rec, bump, wheelbase=2.6, t_bump=2.0)
         assert fit.accuracy == {} and fit.accuracy_not_measured, bump
         assert why in fit.describe() and "not measured" in fit.describe(), fit.describe()

@@ -99,4 +99,31 @@ def identification_case(seed: int, realistic_dampers: bool = False) -> Scenario:
                     "both", 6.0, 2.0, (phone,), seed=seed, road_class="A")
 
 
-__all__ = ["body_modes", "identification_case", "truth"]
+#: the speed bumps and humps of :func:`bump_case`: shapes, heights and lengths (m) and
+#: crossing speeds (km/h) drawn: from a 0.3 m speed bump crossed at walking pace plus a little
+#: to a 4 m hump at 40 km/h (the rectangle, a kerb-like step, is left out)
+BUMP_CASE_SHAPES = ("1-cos", "half-sine", "trapezoid", "circular arc")
+BUMP_CASE_HEIGHTS_M = (0.05, 0.12)
+BUMP_CASE_LENGTHS_M = (0.3, 4.0)
+BUMP_CASE_SPEEDS_KMH = (8.0, 40.0)
+
+
+def bump_case(seed: int) -> Scenario:
+    """One seeded crossing of a speed bump or hump of a common shape: the car and the phone
+    of :func:`identification_case` (same seed), a bump drawn from :data:`BUMP_CASE_SHAPES`
+    5-12 cm high and 0.3-4 m long (a trapezoid's ramps a quarter of it each), crossed at
+    8-40 km/h; 8 s records, so that a slow crossing's rear impact and decay fit in."""
+    sc = identification_case(seed)
+    rng = np.random.default_rng([seed, 2027])
+    shape = BUMP_CASE_SHAPES[int(rng.integers(len(BUMP_CASE_SHAPES)))]
+    length = float(rng.uniform(*BUMP_CASE_LENGTHS_M))
+    bump = {"shape": shape, "height_m": float(rng.uniform(*BUMP_CASE_HEIGHTS_M)),
+            "length_m": length}
+    if shape == "trapezoid":
+        bump.update(ramp_m=length / 4, plateau_m=length / 2)
+    return replace(sc, stem=f"bump_case_{seed}", scenario=f"bump_case_{seed}", bump=bump,
+                   speed_kmh=float(rng.uniform(*BUMP_CASE_SPEEDS_KMH)), duration=8.0)
+
+
+__all__ = ["BUMP_CASE_HEIGHTS_M", "BUMP_CASE_LENGTHS_M", "BUMP_CASE_SHAPES",
+           "BUMP_CASE_SPEEDS_KMH", "body_modes", "bump_case", "identification_case", "truth"]
