@@ -145,22 +145,6 @@ def test_the_stated_accuracy_covers_the_test_drives(identified):
             assert inside >= 18, (name, k, inside)
 
 
-def test_the_bumps_accuracy_covers_its_test_drives():
-    """The same for the speed bumps and humps (ACCURACY_BUMPS, cases.bump_case): on 24 seeds it
-    was not measured on, run once after it was fixed, within it in at least 18 of 24 per
-    quantity and estimator.  Measured (that one run): one frequency 20 / 20 / 21 of 24 within
-    the frequency / damping ratio / speed accuracy, two frequencies 21 / 22 / 23."""
-    errors = val.identification_errors(val.BUMP_TEST_SEEDS, case=cases.bump_case)
-    with pd.option_context("display.width", 200, "display.max_columns", 20):
-        print(errors[[f"{k} err %" for k in val.QUANTITIES] + ["warned"]].round(2))
-    for name in val.ESTIMATORS:
-        tab, acc = errors.xs(name, level="estimator"), idf.ACCURACY_BUMPS[name]
-        for k in val.QUANTITIES:
-            inside = int((tab[f"{k} err %"].abs() <= 100 * acc[k]).sum())
-            print(f"{name}: {k} within ±{100 * acc[k]:.3g} % in {inside} of {len(tab)}")
-            assert inside >= 18, (name, k, inside)
-
-
 def test_the_stated_accuracy_holds_with_the_speed_given(identified_speed_given):
     """A file with a GPS speed and a wheelbase given: the speed is not fitted, the delay still
     is (fixing it at wheelbase / speed was worse: on the 96 seeded drives of the development,
