@@ -287,11 +287,10 @@ def comfort_table(rec, model_df, shift: float, window: float = 6.0) -> Step:
     t0 = shift + model_df.index[0]
     a_rec = rec.data["az"]
     a_rec = a_rec[(a_rec.index >= t0) & (a_rec.index <= t0 + window)]
-    a_mod = pd.Series(model_df["az"].to_numpy(), index=model_df.index + shift, name="az")
-    a_mod = comfort.resample(a_mod[(a_mod.index >= t0) & (a_mod.index <= t0 + window)],
-                             1.0 / float(np.median(np.diff(a_rec.index))))
-    label = "recording" + (" (synthetic)" if getattr(rec, "is_synthetic", False) else "")
     fs = 1.0 / float(np.median(np.diff(a_rec.index)))
+    a_mod = pd.Series(model_df["az"].to_numpy(), index=model_df.index + shift, name="az")
+    a_mod = comfort.resample(a_mod[(a_mod.index >= t0) & (a_mod.index <= t0 + window)], fs)
+    label = "recording" + (" (synthetic)" if getattr(rec, "is_synthetic", False) else "")
     tab = comfort.summary({label: a_rec, "model": a_mod}, weighting="Wk",
                           min_fs=min(ISO_FS, fs))
     rep = rec.meta.get("resampled_from", {})

@@ -93,7 +93,8 @@ ACCURACY_DOMAIN = {"shape": ("1-cos",), "height_m": (0.05, 0.10), "length_m": (0
                    "speed_m_s": (15.0 / 3.6, 40.0 / 3.6)}
 #: The same for the speed bumps and humps people cross: the 90th percentile of the errors on
 #: 48 other development drives (bumplib.validation: bumplib.synthetic.cases.bump_case, seeds
-#: 4000-4047, data/validation/identify_errors_bumps.csv; coverage in tests/test_identify.py),
+#: 4000-4047, data/validation/identify_errors_bumps.csv; coverage on 24 more in
+#: tests/test_identify_bumps.py),
 #: the same cars and phones over four shapes of bump (ACCURACY_BUMPS_DOMAIN).  Larger: a slow
 #: crossing of a bump longer than the wheelbase runs the two axle impacts into each other
 #: (one drive, 9 km/h over 3.5 m, had its speed 3.8 times too high), and a high bump at speed
