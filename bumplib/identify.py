@@ -249,6 +249,11 @@ class Identification:
         return text
 
 
+def _bump_height(profile) -> float:
+    """The highest point of a bump's profile (m)."""
+    return float(np.max(profile.height(np.linspace(*profile.extent, 401))))
+
+
 def outside_accuracy_domain(bump, speed_m_s: float, dom: dict = ACCURACY_DOMAIN) -> list:
     """Why a crossing of ``bump`` (a dict as :func:`identify` takes, or a
     :class:`bumplib.roads.Profile`) at ``speed_m_s`` is outside the domain ``dom``
@@ -259,8 +264,7 @@ def outside_accuracy_domain(bump, speed_m_s: float, dom: dict = ACCURACY_DOMAIN)
     else:
         placed = [c for c in bump.components if hasattr(c, "shape")]
         shape = placed[0].shape.name if len(placed) == 1 else "profile of several parts"
-        height = float(np.max(bump.height(np.linspace(*bump.extent, 401))))
-        length = bump.extent[1] - bump.extent[0]
+        height, length = _bump_height(bump), bump.extent[1] - bump.extent[0]
     why = []
     if shape not in dom["shape"]:
         why.append(f"a {shape} bump (measured: {', '.join(dom['shape'])})")
@@ -355,7 +359,7 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
     if isinstance(bump, dict):
         bump = bump_profile(bump["shape"], bump["height_m"], bump["length_m"],
                             ramp=bump.get("ramp_m"))
-    bump_h = float(np.max(bump.height(np.linspace(*bump.extent, 401))))
+    bump_h = _bump_height(bump)
     assumptions = [f"quarter car over a {bump.extent[1] - bump.extent[0]:.3g} m long bump, "
                    f"tyre radius {tyre_radius:g} m, contact patch {patch:g} m",
                    f"fit below {lowpass_hz:g} Hz"]

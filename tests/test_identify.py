@@ -110,9 +110,9 @@ def test_identification_recovers_frequency_damping_and_speed(identified):
 
 
 STORED = {"gentle": (val.ERRORS_CSV, val.DEVELOPMENT_SEEDS, idf.ACCURACY,
-                     cases.identification_case),
+                     cases.identification_case, idf.ACCURACY_DOMAIN),
           "bumps": (val.BUMP_ERRORS_CSV, val.BUMP_DEVELOPMENT_SEEDS, idf.ACCURACY_BUMPS,
-                    cases.bump_case)}
+                    cases.bump_case, idf.ACCURACY_BUMPS_DOMAIN)}
 
 
 @pytest.mark.parametrize("which", STORED)
@@ -120,7 +120,7 @@ def test_the_stated_accuracy_is_that_of_the_development_drives(which):
     """identify.ACCURACY (ACCURACY_BUMPS) is the 90th percentile of the errors stored for the
     development seeds, and the stored errors are those identify gives now (two seeds
     recomputed: if the method changes, run bumplib.validation.write_errors and update them)."""
-    path, seeds, accuracy, case = STORED[which]
+    path, seeds, accuracy, case, _ = STORED[which]
     stored = val.stored_errors(path)
     for name in val.ESTIMATORS:
         assert stored.xs(name, level="estimator").index.tolist() == list(seeds)
@@ -278,9 +278,7 @@ def test_the_accuracy_is_given_only_where_it_was_measured():
         assert dom["height_m"] == heights and dom["length_m"] == lengths
         assert dom["speed_m_s"] == pytest.approx(tuple(s / 3.6 for s in speeds))
         assert {case(s).bump["shape"] for s in range(1000, 1040)} == set(dom["shape"])
-    for path, seeds, _, case in STORED.values():
-        dom = idf.ACCURACY_DOMAIN if case is cases.identification_case else \
-            idf.ACCURACY_BUMPS_DOMAIN
+    for _, seeds, _, case, dom in STORED.values():
         for s in seeds[:8]:
             sc = case(s)
             assert not idf.outside_accuracy_domain(sc.bump, sc.speed_kmh / 3.6, dom), s
