@@ -35,7 +35,9 @@ because it has one parameter less, and it is validated too.  Why two is the defa
 96 seeded drives of :mod:`bumplib.validation` (development, test and fresh seeds) the 90th
 percentile of the errors is 4.1 % against 5.5 % (frequency) and 16.7 % against 21.4 % (damping
 ratio), and with the road's roughness switched off only the two-frequency fit is within
-5 % / 20 % in every one of 48 drives (tests/test_identify.py).
+5 % / 20 % in every one of the 72 development and test drives (tests/test_identify.py).
+The two-frequency fit starts from the one-frequency one, the same model with f_r = f_f, so
+its residual is never the larger of the two.
 
 Nothing here knows the synthetic generator (``bumplib.synthetic``), which is a nonlinear full
 car with an occupant, tyre enveloping, roughness and a phone sensor model: that is what the
@@ -78,7 +80,7 @@ from .recordings.processing import detect_bump, require_duration
 #: the speed's applies when the speed came from the impact delay and the wheelbase.
 ACCURACY = {
     "one frequency": {"f_body_hz": 0.05506, "zeta": 0.2044, "speed_m_s": 0.01593},
-    "two frequencies": {"f_body_hz": 0.04414, "zeta": 0.1668, "speed_m_s": 0.02088},
+    "two frequencies": {"f_body_hz": 0.04412, "zeta": 0.1668, "speed_m_s": 0.02088},
 }
 #: the share of the development drives within ACCURACY
 ACCURACY_LEVEL = 0.9
@@ -102,7 +104,7 @@ ACCURACY_DOMAIN = {"shape": ("1-cos",), "height_m": (0.05, 0.10), "length_m": (0
 #: chosen on the gentle bumps.
 ACCURACY_BUMPS = {
     "one frequency": {"f_body_hz": 0.06194, "zeta": 0.1754, "speed_m_s": 0.02533},
-    "two frequencies": {"f_body_hz": 0.07894, "zeta": 0.2170, "speed_m_s": 0.03298},
+    "two frequencies": {"f_body_hz": 0.07895, "zeta": 0.2170, "speed_m_s": 0.03298},
 }
 #: the crossings ACCURACY_BUMPS was measured on: four shapes, 5-12 cm high, 0.3-4 m long,
 #: 8-40 km/h (bumplib.synthetic.cases.bump_case; SI units)
@@ -489,11 +491,22 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
     def fun(q):
         return residual(q, tg, obs)[0]
 
-    p0 = np.clip(p0, np.array(lo_b) + 1e-9, np.array(hi_b) - 1e-9)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
-        sol = optimize.least_squares(fun, p0, bounds=(lo_b, hi_b), x_scale="jac",
-                                     diff_step=1e-4)
+    lo_b, hi_b = np.array(lo_b), np.array(hi_b)
+
+    def fit_from(q0, cost=fun, lo=lo_b, hi=hi_b):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return optimize.least_squares(cost, np.clip(q0, lo + 1e-9, hi - 1e-9),
+                                          bounds=(lo, hi), x_scale="jac", diff_step=1e-4)
+
+    if two_frequencies:
+        # from the one-frequency fit (the same model with f_r = f_f): started at the grid
+        # point instead, the fit could end worse than that nested model, with front and rear
+        # frequencies split far apart where the two axles' responses overlap (seed 1032 on a
+        # smooth road: 1.10 and 1.36 Hz, damping ratio 25 % high)
+        one = fit_from(p0[1:], lambda q: fun(np.concatenate([q[:1], q])), lo_b[1:], hi_b[1:])
+        p0 = np.concatenate([one.x[:1], one.x])
+    sol = fit_from(p0)
     p = sol.x
     res, amp = residual(p, tg, obs)
     f_f, f_r, zeta, t_f, tau, v = unpack(p)

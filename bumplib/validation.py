@@ -67,7 +67,8 @@ def crossing_speed(scenario, result) -> float:
 
 
 def identification_errors(seeds, speed_given: bool = False, speed_errors: tuple = (),
-                          case=cases.identification_case) -> pd.DataFrame:
+                          case=cases.identification_case,
+                          estimators: tuple = tuple(ESTIMATORS)) -> pd.DataFrame:
     """Identify every seeded crossing with each of :data:`ESTIMATORS`: one row per (estimator,
     seed) with, per quantity, the truth, the fit, the error and the fit's standard error (both
     in % of the truth and of the fit).  The speed comes from the impact delay and the
@@ -76,12 +77,14 @@ def identification_errors(seeds, speed_given: bool = False, speed_errors: tuple 
     for each relative error e of ``speed_errors`` (0.03: 3 % high), with that speed x (1 + e)
     given, as "<name>, speed given <e>" (a GPS that is off: phones' are by 1-3 %).  ``case``:
     the seeded crossings (:func:`bumplib.synthetic.cases.identification_case` or
-    :func:`~bumplib.synthetic.cases.bump_case`)."""
+    :func:`~bumplib.synthetic.cases.bump_case`).  ``estimators``: the names of those to run
+    (default all)."""
     scs = [case(s) for s in seeds]
-    runs = [(name, options, None) for name, options in ESTIMATORS.items()]
+    chosen = {name: ESTIMATORS[name] for name in estimators}
+    runs = [(name, options, None) for name, options in chosen.items()]
     for e in ((0.0,) if speed_given else ()) + tuple(speed_errors):
         label = ", speed given" + (f" {e:+.0%}" if e else "")
-        runs += [(name + label, options, e) for name, options in ESTIMATORS.items()]
+        runs += [(name + label, options, e) for name, options in chosen.items()]
     rows = []
     for sc, res in zip(scs, syn.simulate_all(scs)):
         rec = phone_recording(sc, res)

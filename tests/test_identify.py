@@ -14,6 +14,8 @@ seeds, so on them it is not a held-out result; on the development seeds 1000-102
 15 / 21 / 24.  It became identify's default later still, on these measurements (nothing was
 changed in either estimator then); the one-frequency fit stays as ``two_frequencies=False``.
 """
+import functools
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -76,6 +78,14 @@ def test_identification_recovers_frequency_damping_and_speed(identified):
     asserts the speed bound for every case and the frequency and damping bounds for at least
     20 (one frequency) and 22 (two frequencies) of the 24 cases and for the median, and
     prints every error.  The bounds are the issue's; they are not met in every case.
+    Where they are not, the crossing itself is hard, not its roughness draw: 12 roughness
+    realisations of the same crossing (car, bump, speed, phone and sensor noise kept; runs
+    made while developing) put the two-frequency damping ratio of seed 2019 at -24 % ± 8 %
+    (mean ± standard deviation; -19 % on a smooth road), those of 1024, 1039, 2018 and 3018,
+    where a tyre leaves the road in most realisations, at -20 ± 5, +2 ± 18, -1 ± 11 and
+    +50 ± 25 %, and the frequencies of the nine missed crossings spread by 1.7-4.7 % (standard
+    deviation), against 0.7-1.7 % (frequency) and 2-8 % (damping ratio) for seeds 2000-2003,
+    each within every bound in all 12 realisations.
 
     Tried on the development seeds 1000-1023 and not better (so not adopted): a Gaussian
     likelihood with the roughness response as coloured noise (spectrum q |H(f)|² of the same
@@ -83,12 +93,17 @@ def test_identification_recovers_frequency_damping_and_speed(identified):
     frequency 19 / 22 of 24 within the frequency / damping bounds, two frequencies 18 / 22;
     with two frequencies, the generator's own tyre radius and contact patch instead of the
     defaults: 23 / 24 (unchanged), fitting below 4 or 6 Hz instead of 5: 22 and 19 within
-    the frequency bound (23 at 5 Hz).
+    the frequency bound (23 at 5 Hz); on all 48 development seeds, two frequencies (47 / 46
+    of 48 now): the tyre's stiffness per unit sprung mass fixed at 600 s⁻² (that of the
+    generator's cars) instead of 10 times the ride rate, 42 / 44; f and ζ from the free decay
+    after the rear impact alone, 21 / 24.
     On a smooth road the two-frequency damping is still biased low (mean -4.5 % over the 48
     development and test seeds); a rigid phone, a phone at the centre of gravity or a
     near-massless occupant do not remove that bias.
 
-    Held out: 24 fresh seeds (3000-3023), run once with this estimator unchanged: one
+    Held out: 24 fresh seeds (3000-3023), run once with this estimator unchanged (and again
+    when the two-frequency fit was made to start from the one-frequency one: the same
+    counts): one
     frequency within the frequency / damping / speed bounds in 19 / 20 / 24 (worst 7.7 %,
     81 %, 3.6 %), two frequencies in 23 / 21 / 24 (worst 6.0 %, 59 %, 2.9 %): the thresholds
     asserted below (20 and 22 of 24) follow what was measured on the seeds above and would
@@ -107,6 +122,43 @@ def test_identification_recovers_frequency_damping_and_speed(identified):
         for k in ("f_body_hz", "zeta"):
             assert (errs[k] <= 100 * BOUNDS[k]).sum() >= need, (name, k)
             assert errs[k].median() <= 100 * BOUNDS[k], (name, k)
+
+
+#: the test drives with the road's roughness switched off (car, bump, speed, phone and sensor
+#: model as in the seeded case)
+SMOOTH_ROAD = functools.partial(cases.identification_case, road_class=None)
+
+
+def test_on_a_smooth_road_the_bounds_hold_in_every_case():
+    """The issue's bounds at the shipped sensor noise, the road's roughness switched off: the
+    default estimator (two frequencies) within 5 % / 20 % / 5 % for body frequency, damping
+    ratio and speed in every one of the 24 test drives.  Measured: max 3.4 %, 19 %, 2.2 %
+    (the 48 development drives on a smooth road: 48 of 48, max 5.0 %, 18 %, 3.1 %; the 24
+    fresh seeds 3000-3023: 23 of 24, the 24th a crossing where a tyre left the road, damping
+    ratio 40 % high).  With the roughness on: the test above, 22 of 24."""
+    tab = val.identification_errors(TEST_SEEDS, case=SMOOTH_ROAD,
+                                    estimators=("two frequencies",))
+    tab = tab.xs("two frequencies", level="estimator")
+    with pd.option_context("display.width", 200, "display.max_columns", 20):
+        print(tab[[f"{k} err %" for k in BOUNDS] + ["tyre lift-off", "warned"]].round(2))
+    for k, bound in BOUNDS.items():
+        assert (tab[f"{k} err %"].abs() <= 100 * bound).all(), k
+
+
+def test_two_frequencies_fit_no_worse_than_the_one_frequency_fit_within_it():
+    """The one-frequency model is the two-frequency one with f_r = f_f, so on the same window
+    the two-frequency fit cannot end with a larger residual.  It did before the fit started
+    from the one-frequency solution: development seed 1032 on a smooth road, 0.0209 against
+    0.0200 m/s², front and rear 1.10 and 1.36 Hz, damping ratio 25 % high."""
+    sc = SMOOTH_ROAD(1032)
+    rec = val.phone_recording(sc, syn.simulate_all([sc])[0])
+    one, two = (idf.identify(rec, sc.bump, wheelbase=sc.vehicle.wheelbase, two_frequencies=b)
+                for b in (False, True))
+    print(f"residual one {one.residual_rms:.5f}, two {two.residual_rms:.5f} m/s²; "
+          f"f {two.f_body_hz:.3f} / {two.f_rear_hz:.3f} Hz, zeta {two.zeta:.3f}")
+    assert two.window_s == one.window_s
+    assert two.residual_rms <= one.residual_rms * (1 + 1e-9)
+    assert two.zeta == pytest.approx(cases.truth(sc.vehicle)["zeta"], rel=BOUNDS["zeta"])
 
 
 STORED = {"gentle": (val.ERRORS_CSV, val.DEVELOPMENT_SEEDS, idf.ACCURACY,

@@ -73,9 +73,11 @@ def truth(vehicle: Vehicle) -> dict:
             "f_split_hz": float(abs(f[0] - f[1]))}
 
 
-def identification_case(seed: int, realistic_dampers: bool = False) -> Scenario:
+def identification_case(seed: int, realistic_dampers: bool = False,
+                        road_class: str | None = "A") -> Scenario:
     """One seeded crossing: a car drawn around the small hatchback or the SUV, a gentle 1-cos
-    bump, a speed between 15 and 40 km/h, the phone lying on the rear or front seat."""
+    bump, a speed between 15 and 40 km/h, the phone lying on the rear or front seat, a road
+    of ISO 8608 ``road_class`` (None: smooth, the bump alone; nothing else changes)."""
     rng = np.random.default_rng([seed, 2020])
     base = SMALL if rng.uniform() < 0.5 else SUV
     f = float(rng.uniform(1.0, 1.6))
@@ -96,7 +98,7 @@ def identification_case(seed: int, realistic_dampers: bool = False) -> Scenario:
                    description="phone lying on a seat cushion", **FOAM)
     return Scenario(f"identification_case_{seed}", "identification", f"case_{seed}",
                     "phyphox", veh, v, {"shape": "1-cos", "height_m": h, "length_m": length},
-                    "both", 6.0, 2.0, (phone,), seed=seed, road_class="A")
+                    "both", 6.0, 2.0, (phone,), seed=seed, road_class=road_class)
 
 
 #: the speed bumps and humps of :func:`bump_case`: shapes, heights and lengths (m) and

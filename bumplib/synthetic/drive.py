@@ -115,11 +115,14 @@ def make_drive(sc, rng, t_total: float) -> Drive:
     env, denv, envb = {}, {}, {}
     bump = bump_profile(sc.bump, x_bump)
     for side_, seed_ in (("left", seed_l), ("right", seed_r)):
-        rough = roads.iso8608(sc.road_class, x_hi - x_lo, seed=seed_, x_start=x_lo,
-                              n_terms=150)
-        # fade the roughness in over the first 10 m (the state starts at rest on a flat road)
-        fade = 0.5 - 0.5 * np.cos(np.pi * np.clip((xc - x_lo) / 10.0, 0.0, 1.0))
-        hc = rough.height(xc) * fade
+        if sc.road_class is None:                  # a smooth road: the bump alone
+            hc = np.zeros_like(xc)
+        else:
+            rough = roads.iso8608(sc.road_class, x_hi - x_lo, seed=seed_, x_start=x_lo,
+                                  n_terms=150)
+            # fade the roughness in over the first 10 m (the state starts at rest, flat road)
+            fade = 0.5 - 0.5 * np.cos(np.pi * np.clip((xc - x_lo) / 10.0, 0.0, 1.0))
+            hc = rough.height(xc) * fade
         Hc = np.concatenate([[0.0], np.cumsum(0.5 * (hc[1:] + hc[:-1]) * dxc)])
         env[side_] = (np.interp(xg + lp / 2, xc, Hc) - np.interp(xg - lp / 2, xc, Hc)) / lp
         denv[side_] = (np.interp(xg + lp / 2, xc, hc) - np.interp(xg - lp / 2, xc, hc)) / lp

@@ -36,7 +36,7 @@ class Scenario:
     t_bump: float             # time the front axle reaches the bump start (s)
     sensors: tuple
     seed: int
-    road_class: str = "A"
+    road_class: str | None = "A"   # ISO 8608 class of the roughness; None: a smooth road
     fs: float = 100.0
     speed_scatter: float = 0.0    # relative std of the actual vs the nominal speed
     crossing_angle_deg: float = 1.5
