@@ -230,8 +230,7 @@ def simulate_match(rec, ident, bump: dict, t_end: float | None = None) -> Step:
     from . import models, roads
 
     WheelLiftWarning = bl.WheelLiftWarning
-    prof = identify.bump_profile(bump["shape"], bump["height_m"], bump["length_m"], x0=1.0,
-                                 ramp=bump.get("ramp_m"))
+    prof = identify.described_bump(bump, x0=1.0)
     lead = 1.0 / ident.speed_m_s                   # the tyre reaches the bump at t = lead
     t_end = t_end or round(lead + ident.delay_s + 5.0, 1)
     axles = ("front",) if ident.f_rear_hz is None else ("front", "rear")

@@ -63,6 +63,7 @@ from .equivalent_quarter_car import (
     body_mode,
     body_response,
     bump_profile,
+    described_bump,
     quarter_car_poles,
     tyre_path,
     tyre_unloading,
@@ -359,8 +360,7 @@ def identify(rec, bump, wheelbase: float | None = None, speed: float | None = No
     t, y, sp_col = _prepare(rec, channel)
     bump_spec = bump
     if isinstance(bump, dict):
-        bump = bump_profile(bump["shape"], bump["height_m"], bump["length_m"],
-                            ramp=bump.get("ramp_m"))
+        bump = described_bump(bump)
     bump_h = _bump_height(bump)
     assumptions = [f"quarter car over a {bump.extent[1] - bump.extent[0]:.3g} m long bump, "
                    f"tyre radius {tyre_radius:g} m, contact patch {patch:g} m",
@@ -607,8 +607,7 @@ def _check_speed(speed, source: str, wheelbase, tau: float) -> None:
 def model_acceleration(ident: Identification, bump, t, patch: float = 0.15) -> pd.Series:
     """The fitted quarter car's acceleration at the phone on times ``t`` (not low-passed)."""
     if isinstance(bump, dict):
-        bump = bump_profile(bump["shape"], bump["height_m"], bump["length_m"],
-                            ramp=bump.get("ramp_m"))
+        bump = described_bump(bump)
     t = np.asarray(t, float)
     tm = np.arange(-2.0, t[-1] - ident.t_front_s + 2.0, MODEL_DT)
     f_r = ident.f_rear_hz or ident.f_body_hz
@@ -626,6 +625,6 @@ __all__ = ["ACCURACIES", "ACCURACY", "ACCURACY_BUMPS", "ACCURACY_BUMPS_DOMAIN",
            "LIFT_OFF_UNLOADING", "MASS_RATIO", "MODEL_DT", "PLAUSIBLE_WHEELBASE_M",
            "SEARCHED_DELAY_WHEELBASE_M", "SEARCHED_SPEED_M_S", "TYRE_RATIO",
            "WHEELBASE_TOLERANCE", "Identification", "SpeedWarning", "body_mode",
-           "body_response", "bump_profile", "gps_speed_at", "identify",
+           "body_response", "bump_profile", "described_bump", "gps_speed_at", "identify",
            "model_acceleration", "outside_accuracy_domain", "quarter_car_poles", "tyre_path",
            "tyre_unloading"]

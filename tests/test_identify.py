@@ -96,7 +96,10 @@ def test_identification_recovers_frequency_damping_and_speed(identified):
     the frequency bound (23 at 5 Hz); on all 48 development seeds, two frequencies (47 / 46
     of 48 now): the tyre's stiffness per unit sprung mass fixed at 600 s⁻² (that of the
     generator's cars) instead of 10 times the ride rate, 42 / 44; f and ζ from the free decay
-    after the rear impact alone, 21 / 24.
+    after the rear impact alone, 21 / 24; the tyre / ride stiffness ratio chosen per crossing
+    from 7, 10, 14 and 20 by the smallest residual, 46 / 46 (and 22 / 22 of the 24 test
+    seeds: better on a smooth road, worse with roughness); the window after the rear impact
+    cut to 3 or 5 decay time constants of the first fit, 45 / 46 and 47 / 46.
     On a smooth road the two-frequency damping is still biased low (mean -4.5 % over the 48
     development and test seeds); a rigid phone, a phone at the centre of gravity or a
     near-massless occupant do not remove that bias.

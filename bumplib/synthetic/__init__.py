@@ -83,7 +83,7 @@ from pathlib import Path
 
 from .. import files
 from ..constants import STANDARD_GRAVITY as G0
-from .drive import Drive, bump_profile, make_drive, wheel_centre_path
+from .drive import Drive, make_drive, wheel_centre_path
 from .scenarios import SEAT_REAR_LEFT, SEAT_REAR_RIGHT, Scenario, scenarios, simulate_all
 from .sensor import (
     MEMS,
@@ -160,7 +160,7 @@ def main(argv=None):
 
 __all__ = ["APP", "Batch", "DT", "Drive", "EXT", "G0", "GENERATOR", "LICENCE", "LIGHT", "MEMS",
            "Occupant", "PHONE_FROM_SENSOR", "SEAT_REAR_LEFT", "SEAT_REAR_RIGHT", "SETTLE",
-           "SMALL", "SUV", "Scenario", "Sensor", "VERSION", "Vehicle", "bump_profile",
+           "SMALL", "SUV", "Scenario", "Sensor", "VERSION", "Vehicle",
            "compare_dirs", "forward_axis", "generate", "integrate", "main", "make_drive",
            "measure", "mount_matrix", "render", "sample_times", "scenarios", "shipped_files",
            "sidecar", "simulate_all", "specific_force", "wheel_centre_path", "write_generic",

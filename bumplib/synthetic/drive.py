@@ -8,22 +8,8 @@ import numpy as np
 
 from .. import roads
 from ..constants import STANDARD_GRAVITY as G0
+from ..equivalent_quarter_car import described_bump
 from .vehicle import DT, SETTLE
-
-
-def bump_profile(b: dict, x0: float) -> roads.Profile:
-    shape = b["shape"]
-    if shape == "trapezoid":
-        return roads.trapezoid(b["height_m"], b["ramp_m"], b["plateau_m"], x0=x0)
-    if shape == "half-sine":
-        return roads.half_sine(b["height_m"], b["length_m"], x0=x0)
-    if shape == "1-cos":
-        return roads.haversine(b["height_m"], b["length_m"], x0=x0)
-    if shape == "rectangle":
-        return roads.rectangle(b["height_m"], b["length_m"], x0=x0)
-    if shape == "circular arc":
-        return roads.circular_arc(b["height_m"], b["length_m"], x0=x0)
-    raise ValueError(f"unknown bump shape {shape!r}")
 
 
 def wheel_centre_path(bump: roads.Profile, x, patch: float, radius: float) -> np.ndarray:
@@ -113,7 +99,7 @@ def make_drive(sc, rng, t_total: float) -> Drive:
     dxc = 0.02
     xc = np.arange(x_lo - lp, x_hi + lp + dxc, dxc)
     env, denv, envb = {}, {}, {}
-    bump = bump_profile(sc.bump, x_bump)
+    bump = described_bump(sc.bump, x_bump)
     for side_, seed_ in (("left", seed_l), ("right", seed_r)):
         if sc.road_class is None:                  # a smooth road: the bump alone
             hc = np.zeros_like(xc)
@@ -169,4 +155,4 @@ def make_drive(sc, rng, t_total: float) -> Drive:
 
 
 
-__all__ = ["Drive", "bump_profile", "make_drive", "wheel_centre_path"]
+__all__ = ["Drive", "make_drive", "wheel_centre_path"]
