@@ -27,39 +27,10 @@ from scipy import signal
 
 from . import roads
 from .constants import STANDARD_GRAVITY
+from .roads import BUMP_SHAPES, bump_profile, described_bump
 
 #: the fine time step of the model (s)
 MODEL_DT = 1 / 200
-BUMP_SHAPES = ("1-cos", "half-sine", "trapezoid", "rectangle", "circular arc")
-
-
-def bump_profile(shape: str, height: float, length: float, x0: float = 0.0,
-                 ramp: float | None = None, plateau: float | None = None) -> roads.Profile:
-    """The bump the user describes as a :class:`bumplib.roads.Profile` starting at ``x0``
-    (m): ``shape`` one of :data:`BUMP_SHAPES`, ``height`` and ``length`` in m (a trapezoid's
-    ramps ``ramp`` m each, default a quarter of the length, and its top ``plateau`` m,
-    default what the ramps leave of the length)."""
-    if shape == "1-cos":
-        return roads.haversine(height, length, x0=x0)
-    if shape == "half-sine":
-        return roads.half_sine(height, length, x0=x0)
-    if shape == "rectangle":
-        return roads.rectangle(height, length, x0=x0)
-    if shape == "circular arc":
-        return roads.circular_arc(height, length, x0=x0)
-    if shape == "trapezoid":
-        ramp = length / 4 if ramp is None else ramp
-        plateau = length - 2 * ramp if plateau is None else plateau
-        return roads.trapezoid(height, ramp, plateau, x0=x0)
-    raise ValueError(f"unknown bump shape {shape!r}; use one of {BUMP_SHAPES}")
-
-
-def described_bump(spec: dict, x0: float = 0.0) -> roads.Profile:
-    """:func:`bump_profile` of a bump described as in a sidecar or a synthetic scenario:
-    ``{"shape", "height_m", "length_m"}`` and, for a trapezoid, ``"ramp_m"`` and
-    ``"plateau_m"`` if known (m)."""
-    return bump_profile(spec["shape"], spec["height_m"], spec["length_m"], x0=x0,
-                        ramp=spec.get("ramp_m"), plateau=spec.get("plateau_m"))
 
 
 def tyre_path(bump: roads.Profile, x: np.ndarray, radius: float, patch: float) -> np.ndarray:
@@ -179,7 +150,7 @@ def tyre_unloading(f_hz: float, zeta: float, v: float, bump: roads.Profile,
     return float(-load.min() / (STANDARD_GRAVITY * (1 + MASS_RATIO)))
 
 
+# the bump the user describes (bumplib.roads) stays importable from here
 __all__ = ["BUMP_SHAPES", "LIFT_OFF_UNLOADING", "MASS_RATIO", "MODEL_DT", "TYRE_RATIO",
-           "described_bump",
-           "body_mode", "body_response", "bump_profile", "quarter_car_poles", "tyre_path",
-           "tyre_unloading"]
+           "body_mode", "body_response", "bump_profile", "described_bump", "quarter_car_poles",
+           "tyre_path", "tyre_unloading"]

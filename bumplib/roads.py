@@ -373,6 +373,42 @@ def flat_top(height: float, ramp_length: float, plateau_length: float,
 
 
 # --------------------------------------------------------------------------------------------
+# a bump as a user describes it: shape, height, length (as in a sidecar's "bump")
+
+#: the shapes a bump can be described by (:func:`bump_profile`)
+BUMP_SHAPES = ("1-cos", "half-sine", "trapezoid", "rectangle", "circular arc")
+
+
+def bump_profile(shape: str, height: float, length: float, x0: float = 0.0,
+                 ramp: float | None = None, plateau: float | None = None) -> Profile:
+    """The bump the user describes as a :class:`Profile` starting at ``x0``
+    (m): ``shape`` one of :data:`BUMP_SHAPES`, ``height`` and ``length`` in m (a trapezoid's
+    ramps ``ramp`` m each, default a quarter of the length, and its top ``plateau`` m,
+    default what the ramps leave of the length)."""
+    if shape == "1-cos":
+        return haversine(height, length, x0=x0)
+    if shape == "half-sine":
+        return half_sine(height, length, x0=x0)
+    if shape == "rectangle":
+        return rectangle(height, length, x0=x0)
+    if shape == "circular arc":
+        return circular_arc(height, length, x0=x0)
+    if shape == "trapezoid":
+        ramp = length / 4 if ramp is None else ramp
+        plateau = length - 2 * ramp if plateau is None else plateau
+        return trapezoid(height, ramp, plateau, x0=x0)
+    raise ValueError(f"unknown bump shape {shape!r}; use one of {BUMP_SHAPES}")
+
+
+def described_bump(spec: dict, x0: float = 0.0) -> Profile:
+    """:func:`bump_profile` of a bump described as in a sidecar or a synthetic scenario:
+    ``{"shape", "height_m", "length_m"}`` and, for a trapezoid, ``"ramp_m"`` and
+    ``"plateau_m"`` if known (m)."""
+    return bump_profile(spec["shape"], spec["height_m"], spec["length_m"], x0=x0,
+                        ramp=spec.get("ramp_m"), plateau=spec.get("plateau_m"))
+
+
+# --------------------------------------------------------------------------------------------
 # ISO 8608 roughness
 
 #: ISO 8608 Tab. 1: geometric mean of Gd(n0) (m³) per class, n0 = 0.1 cycles/m
@@ -598,8 +634,9 @@ def speed_loss(v0: float, height: float, g: float = STANDARD_GRAVITY) -> float:
     return float(v0) - speed_at_top(v0, height, g)
 
 
-__all__ = ["MAX_PLAUSIBLE_SPEED", "Placed", "Profile", "Roughness", "Shape", "arc_radius",
-           "check_geometry", "check_speed", "circular_arc", "flat", "flat_top", "half_sine",
+__all__ = ["BUMP_SHAPES", "MAX_PLAUSIBLE_SPEED", "Placed", "Profile", "Roughness", "Shape",
+           "arc_radius", "bump_profile", "check_geometry", "check_speed", "circular_arc",
+           "described_bump", "flat", "flat_top", "half_sine",
            "haversine", "iso8608", "iso8608_psd", "kmh", "one_minus_cos", "ramp", "rectangle",
            "sequence", "speed_at_top", "speed_loss", "step", "trapezoid", "wheel_inputs",
            "wheel_tracks"]

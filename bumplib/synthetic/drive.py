@@ -8,7 +8,6 @@ import numpy as np
 
 from .. import roads
 from ..constants import STANDARD_GRAVITY as G0
-from ..equivalent_quarter_car import described_bump
 from .vehicle import DT, SETTLE
 
 
@@ -99,7 +98,7 @@ def make_drive(sc, rng, t_total: float) -> Drive:
     dxc = 0.02
     xc = np.arange(x_lo - lp, x_hi + lp + dxc, dxc)
     env, denv, envb = {}, {}, {}
-    bump = described_bump(sc.bump, x_bump)
+    bump = roads.described_bump(sc.bump, x_bump)
     for side_, seed_ in (("left", seed_l), ("right", seed_r)):
         if sc.road_class is None:                  # a smooth road: the bump alone
             hc = np.zeros_like(xc)
